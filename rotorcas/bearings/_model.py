@@ -13,6 +13,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
+from .._compiled import fast
 from .._validate import finite, positive, vector
 from ..errors import ConvergenceError, FilmOverloadError, ModelError
 from .results import BearingCoefficients, Equilibrium, QuadraticStiffness, bar_transform
@@ -117,7 +118,7 @@ class FilmForceModel:
         y, z = self._check_position(y, z)
         ydot, zdot = finite("ydot", ydot), finite("zdot", zdot)
         speed = positive("speed", speed)
-        return self.function(y, z, ydot, zdot, speed).full().reshape(2)
+        return fast(self.function)(y, z, ydot, zdot, speed)[0].reshape(2)
 
     def equilibrium(
         self, load: tuple[float, float], speed: float, guess: tuple[float, float] | None = None
@@ -205,11 +206,11 @@ class FilmForceModel:
 
     def _newton(self, u, w, speed):
         """Damped Newton in u = (y, z)/clearance; returns (u, |r|, iterations, status)."""
-        delta, wn, jac = self.clearance, float(np.linalg.norm(w)), self.jacobian_function
+        delta, wn, jac = self.clearance, float(np.linalg.norm(w)), fast(self.jacobian_function)
 
         def residual(u):
             F, J = jac(u[0] * delta, u[1] * delta, 0.0, 0.0, speed)
-            return (F.full().reshape(2) + w) / wn, J.full()[:, :2] * (delta / wn)
+            return (F.reshape(2) + w) / wn, J[:, :2] * (delta / wn)
 
         r, J = residual(u)
         rn = float(np.linalg.norm(r))
@@ -272,8 +273,8 @@ class FilmForceModel:
         for k in range(_CENTRE_DIRECTIONS):
             a = _CENTRE_PHASE + 2.0 * math.pi * k / _CENTRE_DIRECTIONS
             y, z = r * math.cos(a), r * math.sin(a)
-            J += self.jacobian_function(y, z, 0.0, 0.0, speed)[1].full()
-            H += np.stack([h.full()[:2, :2] for h in self.hessian_function(y, z, 0.0, 0.0, speed)])
+            J += fast(self.jacobian_function)(y, z, 0.0, 0.0, speed)[1]
+            H += np.stack([h[:2, :2] for h in fast(self.hessian_function)(y, z, 0.0, 0.0, speed)])
         return J / _CENTRE_DIRECTIONS, H / _CENTRE_DIRECTIONS
 
     def coefficients(
@@ -301,14 +302,14 @@ class FilmForceModel:
         y, z = self._check_position(y, z)
         ydot, zdot = finite("ydot", ydot), finite("zdot", zdot)
         speed = positive("speed", speed)
-        F = self.function(y, z, ydot, zdot, speed).full()
+        F = fast(self.function)(y, z, ydot, zdot, speed)[0]
         if y == 0.0 and z == 0.0 and ydot == 0.0 and zdot == 0.0:
             J, H = self._centre_limit(speed)
         else:
-            J = self.jacobian_function(y, z, ydot, zdot, speed)[1].full()
-            H = np.stack([h.full()[:2, :2]
-                          for h in self.hessian_function(y, z, ydot, zdot, speed)])
-        F0 = self.function(y, z, 0.0, 0.0, speed).full().reshape(2)
+            J = fast(self.jacobian_function)(y, z, ydot, zdot, speed)[1]
+            H = np.stack([h[:2, :2]
+                          for h in fast(self.hessian_function)(y, z, ydot, zdot, speed)])
+        F0 = fast(self.function)(y, z, 0.0, 0.0, speed)[0].reshape(2)
         theta = math.atan2(F0[1], F0[0])
         T = bar_transform(theta)
         K, C = -J[:, :2], -J[:, 2:]

@@ -14,6 +14,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from .._compiled import fast
+
 __all__ = ["JournalParameters"]
 
 #: (name, size) of every slot, in the order of the packed vector
@@ -115,11 +117,11 @@ class JournalParameters:
         """From the film model at the journal position (y, z): force, K, C by one CasADi
         Jacobian, the quadratic stiffnesses by its Hessians (zeros with ``quadratic=False``:
         the "linear" and "film" models do not use them)."""
-        F, J = brg.jacobian_function(y, z, 0.0, 0.0, speed)
-        F, J = F.full().ravel(), J.full()
+        F, J = fast(brg.jacobian_function)(y, z, 0.0, 0.0, speed)
+        F = F.ravel()
         theta = float(np.arctan2(F[1], F[0]))
         if quadratic:
-            HY, HZ = (h.full()[:2, :2] for h in brg.hessian_function(y, z, 0.0, 0.0, speed))
+            HY, HZ = (h[:2, :2] for h in fast(brg.hessian_function)(y, z, 0.0, 0.0, speed))
             k = -0.5 * np.array([HY, HZ])  # F_i = -k_ijk dx_j dx_k in (Y, Z)
         else:
             k = np.zeros((2, 2, 2))

@@ -9,6 +9,7 @@ import casadi as ca
 import numpy as np
 
 from .._cache import cached_for
+from .._compiled import fast
 from ..errors import ConvergenceError, FilmOverloadError, ModelError
 from ..model.assembly import Model
 from .solution import BearingState
@@ -48,18 +49,25 @@ def journal_dofs(model: Model) -> np.ndarray:
 def step_to_boundary(s: np.ndarray, ds: np.ndarray, clearances: np.ndarray,
                      fraction: float = 0.9) -> float:
     """Largest alpha in (0, 1] keeping every journal within ``fraction`` of its remaining
-    distance to the reference circle: eps(s + alpha ds) <= eps + fraction (1 - eps)."""
-    alpha = 1.0
-    for j, c in enumerate(clearances):
-        p, d = s[2 * j : 2 * j + 2] / c, ds[2 * j : 2 * j + 2] / c
-        eps = float(np.hypot(*p))
-        limit = eps + fraction * (1.0 - eps)
-        a, b, cc = d @ d, 2 * p @ d, p @ p - limit**2
-        if a <= 0 or np.hypot(*(p + d)) <= limit:
-            continue
-        root = (-b + np.sqrt(max(b * b - 4 * a * cc, 0.0))) / (2 * a)
-        alpha = min(alpha, max(root, 0.0))
-    return alpha
+    distance to the reference circle: eps(s + alpha ds) <= eps + fraction (1 - eps).
+
+    ``s`` and ``ds`` are (2 nb,) (y, z per bearing) or (2 nb, m) for m states at once (the
+    samples of an orbit); alpha is then the smallest over them.
+    """
+    c = np.asarray(clearances, dtype=float).reshape(-1, 1, 1)
+    p = np.asarray(s, dtype=float).reshape(c.shape[0], 2, -1) / c
+    d = np.asarray(ds, dtype=float).reshape(c.shape[0], 2, -1) / c
+    eps = np.hypot(p[:, 0], p[:, 1])
+    limit = eps + fraction * (1.0 - eps)
+    a = (d * d).sum(axis=1)
+    b = 2.0 * (p * d).sum(axis=1)
+    cc = (p * p).sum(axis=1) - limit**2
+    moving = (a > 0) & (np.hypot(p[:, 0] + d[:, 0], p[:, 1] + d[:, 1]) > limit)
+    if not moving.any():
+        return 1.0
+    a, b, cc = a[moving], b[moving], cc[moving]
+    root = (-b + np.sqrt(np.maximum(b * b - 4.0 * a * cc, 0.0))) / (2.0 * a)
+    return float(min(1.0, np.maximum(root, 0.0).min()))
 
 
 def bearing_states(model: Model, D: np.ndarray, speed: float) -> tuple[BearingState, ...]:
@@ -98,7 +106,7 @@ def check_eps_max(model: Model, D: np.ndarray, speed: float, solver: str) -> Non
         if eps > eps_max:
             load = ""
             if eps < 1.0:
-                F = film_kernel(brg)(s, speed)[0].full().ravel()
+                F = fast(film_kernel(brg))(s, speed)[0].ravel()
                 load = f" a load of {np.hypot(*F):.4g} N"
             raise FilmOverloadError(
                 f"the oil-film bearing at x={x:g} m cannot carry{load or ' its load'} at speed "
@@ -115,9 +123,9 @@ def film_forces(model: Model, s: np.ndarray, speed: float) -> tuple[np.ndarray, 
     nb2 = 2 * len(model.bearings)
     F, J = np.zeros(nb2), np.zeros((nb2, nb2))
     for j, (_, _, brg) in enumerate(model.bearings):
-        f, dfds = film_kernel(brg)(s[2 * j : 2 * j + 2], speed)
-        F[2 * j : 2 * j + 2] = f.full().ravel()
-        J[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = dfds.full()
+        f, dfds = fast(film_kernel(brg))(s[2 * j : 2 * j + 2], speed)
+        F[2 * j : 2 * j + 2] = f.ravel()
+        J[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = dfds
     return F, J
 
 

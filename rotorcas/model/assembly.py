@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -170,7 +171,7 @@ class Model:
         return np.array([4 * node, 4 * node + 1])
 
     # -- constraints -------------------------------------------------------------------------
-    @property
+    @cached_property
     def constraint_matrix(self) -> sp.csr_matrix:
         """``Cmat`` (rows: fixed DOFs, then ties) with ``Cmat D = constraint_rhs``."""
         nf, nt = self.fixed.size, self.ties.shape[0]
@@ -187,15 +188,16 @@ class Model:
     @property
     def T(self) -> sp.csr_matrix:
         """Basis of the constraint null space: ``D = T q + d_p`` satisfies every constraint."""
-        T, _ = self._elimination()
+        T, _ = self._elimination
         return T
 
     @property
     def d_p(self) -> np.ndarray:
         """Particular displacement carrying the misalignment offsets (``Cmat d_p = b``)."""
-        _, d = self._elimination()
+        _, d = self._elimination
         return d
 
+    @cached_property
     def _elimination(self) -> tuple[sp.csr_matrix, np.ndarray]:
         n = self.n_dofs
         slave = np.zeros(n, dtype=bool)

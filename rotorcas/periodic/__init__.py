@@ -7,7 +7,8 @@ condensed interval by interval (:mod:`rotorcas.periodic.collocation`, the genera
 the initial guess is the linear harmonic response.  Its Floquet multipliers come from the
 monodromy matrix of the collocation discretisation (Radau IIA, L-stable, so the stiff
 overdamped modes of a finite element model do not pollute the multipliers): all of them from
-the dense monodromy of a small model, the leading ones by Arnoldi on the matrix-free
+the dense monodromy of a small model, assembled in second-order form
+(:mod:`rotorcas.periodic.monodromy`), the leading ones by Arnoldi on the matrix-free
 monodromy (banded solves, :mod:`rotorcas.periodic.floquet`) from 60 reduced coordinates.
 ``rc.continuation`` follows the orbit over spin speed (:mod:`rotorcas.periodic.continuation`).
 """
@@ -23,7 +24,9 @@ from ..dynamics.system import DynamicSystem, dynamic_system
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .collocation import CollocationScheme, IntervalOperators, solve_collocation
+from .first_order import evaluate, force_kernel
 from .fourier import FourierOperators, harmonic_amplitudes, harmonic_tail, solve_fourier
+from .monodromy import RadauMonodromy
 from .orbit import PeriodicOrbit, classify_multipliers, fourier_series
 
 __all__ = [
@@ -64,7 +67,9 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     """Floquet multipliers of the orbit whose journals have these Fourier coefficients, from
     the monodromy of the Radau IIA collocation of the variational equation.
 
-    ``dense=True``: every multiplier, from the dense monodromy (O(n^3)); ``dense=False``:
+    ``dense=True``: every multiplier, from the dense monodromy (O(n^3); for Radau points
+    assembled in second-order form by :class:`~rotorcas.periodic.monodromy.RadauMonodromy`,
+    for Legendre points by the first-order :class:`IntervalOperators`); ``dense=False``:
     the :data:`~rotorcas.periodic.floquet.LEADING` multipliers of largest modulus by
     Arnoldi on the matrix-free monodromy (:mod:`rotorcas.periodic.floquet`, O(n) per
     product); None (default) picks dense below :data:`DENSE_BELOW` coordinates.  ``warm``
@@ -80,11 +85,23 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
         tau = (h * np.arange(scheme.intervals)[:, None] + c[None, :] * h).ravel()
         Y = _journal_states(journal_coef, 2 * np.pi / period, tau)
         return leading_multipliers(system, period, scheme, Y, warm=warm)
-    ops = IntervalOperators(system, period, scheme)
+    ops: IntervalOperators | RadauMonodromy
+    if scheme.points == "radau":  # assembled in second-order form, without M^-1
+        ops = RadauMonodromy(system, period, scheme)
+    else:
+        ops = IntervalOperators(system, period, scheme)
     Y = _journal_states(journal_coef, 2 * np.pi / period, ops.tau)
-    _, Jf = ops.forces(Y.reshape(ops.N, ops.d, -1))
-    mu = np.linalg.eigvals(ops.monodromy(Jf))
+    mu = np.linalg.eigvals(ops.monodromy(_journal_jacobians(system, Y, ops.N, ops.d)))
     return mu[np.argsort(-np.abs(mu))]
+
+
+def _journal_jacobians(system: DynamicSystem, Y: np.ndarray, N: int, d: int) -> np.ndarray:
+    """Film Jacobians (N, d, nb2, 2 nb2) at the journal states Y (N d, 2 nb2)."""
+    nb2 = system.E.shape[0]
+    if nb2 == 0:
+        return np.zeros((N, d, 0, 0))
+    _, Ju, Jv = evaluate(force_kernel(system, N * d), Y[:, :nb2].T, Y[:, nb2:].T, system.p)
+    return np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
 
 
 def _butcher_nodes(scheme: CollocationScheme) -> np.ndarray:
@@ -191,6 +208,7 @@ def periodic_orbit(
         if guess is not None:
             U0 = _guess_samples(guess, system, k, H)
         Q: np.ndarray | None
+        ops = None
         while True:
             if solver == "ipopt":
                 from .ipopt import solve_fourier_ipopt
@@ -200,7 +218,8 @@ def periodic_orbit(
                 # below H = 128 a Newton that is sure to need more harmonics stops early
                 early = EARLY_GROWTH and harmonics is None and H < 128
                 grow = harmonic_tol if early else None
-                Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow)
+                Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow,
+                                                   reuse=ops)
             coef = _journal_coefficients(U)
             tail = harmonic_tail(harmonic_amplitudes(U))
             if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= 128):

@@ -13,6 +13,7 @@ import casadi as ca
 import numpy as np
 
 from .._cache import cached_for
+from .._compiled import fast
 from ..dynamics.system import DynamicSystem
 
 __all__ = ["FirstOrder", "evaluate", "force_kernel"]
@@ -49,9 +50,13 @@ def force_kernel(system: DynamicSystem, count: int) -> ca.Function:
     def build() -> ca.Function:
         u, v, p = ca.SX.sym("u", nb2), ca.SX.sym("v", nb2), ca.SX.sym("p", n_p)
         F = f_nl(u, v, p)
-        # common subexpressions of the force and its Jacobians shared: about half the
-        # evaluation time of the film model's kernel (the same values up to round-off)
-        one = ca.Function("fj", [u, v, p], [F, ca.jacobian(F, u), ca.jacobian(F, v)],
+        # the Jacobian row by row in reverse mode (one adjoint sweep per force component
+        # instead of one forward sweep per state: 2 against 4 per bearing), and common
+        # subexpressions shared: together a third of the forward-mode kernel's instructions
+        # for the film model (the same values up to round-off)
+        x = ca.vertcat(u, v)
+        J = ca.vertcat(*[ca.gradient(F[i], x).T for i in range(nb2)]) if nb2 else ca.SX(0, 0)
+        one = ca.Function("fj", [u, v, p], [F, J[:, :nb2], J[:, nb2:]],
                           ["u", "v", "p"], ["F", "Ju", "Jv"], {"cse": True})
         return one.map(count, "serial")
 
@@ -61,9 +66,8 @@ def force_kernel(system: DynamicSystem, count: int) -> ca.Function:
 def evaluate(kernel: ca.Function, U: np.ndarray, V: np.ndarray, p: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run :func:`force_kernel`; returns F (2nb, m) and Ju, Jv as (m, 2nb, 2nb)."""
-    F, Ju, Jv = kernel(U, V, p)
+    F, Ju, Jv = fast(kernel)(U, V, p)
     nb2, m = U.shape
-    F = F.full()
-    Ju = Ju.full().reshape(nb2, m, nb2).transpose(1, 0, 2)
-    Jv = Jv.full().reshape(nb2, m, nb2).transpose(1, 0, 2)
+    Ju = Ju.reshape(nb2, m, nb2).transpose(1, 0, 2)
+    Jv = Jv.reshape(nb2, m, nb2).transpose(1, 0, 2)
     return F, Ju, Jv

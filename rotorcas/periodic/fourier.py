@@ -30,49 +30,57 @@ __all__ = ["FourierOperators", "dense_receptances", "harmonic_amplitudes", "harm
 DENSE_BELOW = 60
 
 
-def receptances(system: DynamicSystem, w0: float, H: int, k: int, banded: bool | None = None
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """``(R, X_unb)``: R[m] = Z(m w0)^-1 E^T for m = 0..H (n x 2nb each) and the unbalance
-    response X_unb = Z(k w0)^-1 F_unb, from one banded LU of Z(m w0) per harmonic (the
-    reduced matrices of a finite element model are banded, so this is O(n) per harmonic).
-    ``banded=None`` uses :func:`dense_receptances` below :data:`DENSE_BELOW` coordinates.
+def receptances(system: DynamicSystem, w0: float, H: int, k: int, banded: bool | None = None,
+                start: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """``(R, X_unb)``: R[m] = Z(m w0)^-1 E^T for m = start..H (n x 2nb each) and the unbalance
+    response X_unb = Z(k w0)^-1 F_unb (zeros if k < start), from one banded LU of Z(m w0)
+    per harmonic (the reduced matrices of a finite element model are banded, so this is O(n)
+    per harmonic).  ``banded=None`` uses :func:`dense_receptances` below
+    :data:`DENSE_BELOW` coordinates.
     """
     n, nb2 = system.n, system.E.shape[0]
     if (n < DENSE_BELOW) if banded is None else not banded:
         # a small model: one batched dense solve costs less
-        return dense_receptances(system, w0, H, k)
-    R = np.empty((H + 1, n, nb2), dtype=complex)
+        return dense_receptances(system, w0, H, k, start)
+    R = np.empty((H + 1 - start, n, nb2), dtype=complex)
     X_unb = np.zeros(n, dtype=complex)
-    for m in range(H + 1):
+    for m in range(start, H + 1):
         rhs = np.zeros((n, nb2 + 1), dtype=complex)
         rhs[:, :nb2] = system.E.T
         if m == k:
             rhs[:, -1] = system.unbalance
         sol = system.factorized(1j * m * w0).solve(rhs)
-        R[m] = sol[:, :nb2]
+        R[m - start] = sol[:, :nb2]
         if m == k:
             X_unb = sol[:, -1]
     return R, X_unb
 
 
-def dense_receptances(system: DynamicSystem, w0: float, H: int, k: int
+def dense_receptances(system: DynamicSystem, w0: float, H: int, k: int, start: int = 0
                       ) -> tuple[np.ndarray, np.ndarray]:
     """The same as :func:`receptances` by dense batched solves (the reference, O(n^3))."""
     nb2 = system.E.shape[0]
-    w = w0 * np.arange(H + 1)
+    w = w0 * np.arange(start, H + 1)
     Z = (system.K[None] - (w**2)[:, None, None] * system.M[None]
          + 1j * w[:, None, None] * system.D[None])
-    rhs = np.zeros((H + 1, system.n, nb2 + 1), dtype=complex)
+    rhs = np.zeros((w.size, system.n, nb2 + 1), dtype=complex)
     rhs[:, :, :nb2] = system.E.T
-    rhs[k, :, -1] = system.unbalance
+    if start <= k:
+        rhs[k - start, :, -1] = system.unbalance
     sol = np.linalg.solve(Z, rhs)
-    return sol[:, :, :nb2], sol[k, :, -1]
+    X_unb = sol[k - start, :, -1] if start <= k else np.zeros(system.n, dtype=complex)
+    return sol[:, :, :nb2], X_unb
 
 
 class FourierOperators:
-    """Receptances, the condensed operator L and spectral differentiation for one system."""
+    """Receptances, the condensed operator L and spectral differentiation for one system.
 
-    def __init__(self, system: DynamicSystem, period_multiple: int, H: int) -> None:
+    ``reuse``: the operators of the same system and period at fewer harmonics, whose
+    receptances are taken over (the harmonics m w0 they share are the same).
+    """
+
+    def __init__(self, system: DynamicSystem, period_multiple: int, H: int,
+                 reuse: FourierOperators | None = None) -> None:
         if H < period_multiple:
             raise ValueError("H must reach the forcing harmonic")
         self.system = system
@@ -82,23 +90,33 @@ class FourierOperators:
         nb2 = system.E.shape[0]
         N = self.N
         self.t = (2 * np.pi / w0) * np.arange(N) / N
-        self.R, self.X_unb = receptances(system, w0, H, period_multiple)
+        self.R: np.ndarray
+        self.X_unb: np.ndarray
+        if (reuse is not None and reuse.system is system and reuse.k == period_multiple
+                and reuse.H < H):
+            R_new, _ = receptances(system, w0, H, period_multiple, start=reuse.H + 1)
+            self.R, self.X_unb = np.concatenate([reuse.R, R_new]), reuse.X_unb
+        else:
+            self.R, self.X_unb = receptances(system, w0, H, period_multiple)
         Hm = system.E @ self.R
-        lag = self.t[:, None] - self.t[None, :]
+        # L and Dt are block circulant: block (j, l) depends on (j - l) mod N only, through
+        # exp(i m w0 (t_j - t_l)) = exp(2 pi i m (j - l) / N)
         ms = np.arange(1, H + 1)
-        ph = np.exp(1j * w0 * ms[:, None, None] * lag[None])  # (H, N, N)
-        Hs = Hm[1:]
-        blocks = np.real(Hm[0])[None, None] + 2 * np.real(np.einsum("mjl,mab->jlab", ph, Hs))
-        self.L = blocks.transpose(0, 2, 1, 3).reshape(N * nb2, N * nb2) / N
-        self.Dt = -(2.0 / N) * np.einsum("m,mjl->jl", ms * w0, np.imag(ph))
+        ph = np.exp(2j * np.pi * np.outer(ms, np.arange(N)) / N)  # (H, N): m, lag q
+        per_lag = np.real(Hm[0])[None] + 2 * np.real(np.tensordot(ph.T, Hm[1:], axes=1))
+        lag = (np.arange(N)[:, None] - np.arange(N)[None, :]) % N
+        self.L = per_lag[lag].transpose(0, 2, 1, 3).reshape(N * nb2, N * nb2) / N
+        self.Dt = (-(2.0 / N) * ((ms * w0) @ np.imag(ph)))[lag]
         self.U_unb = np.real(np.outer(system.E @ self.X_unb, np.exp(1j * system.speed * self.t)))
         self.kernel = force_kernel(system, N)
         self.nb2 = nb2
+        self._last: tuple[np.ndarray, np.ndarray] | None = None  # (U, F(U)) of the last call
 
     def residual(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """R(U) (vec, sample-major) and dR/dU."""
         V = U @ self.Dt.T
         F, Ju, Jv = evaluate(self.kernel, U, V, self.system.p)
+        self._last = (U.copy(), F)
         nb2, N = self.nb2, self.N
         R = U.T.ravel() - self.L @ F.T.ravel() - self.U_unb.T.ravel()
         # dF/dU: block diagonal in the displacements, and through U' = U Dt^T the velocity
@@ -110,6 +128,8 @@ class FourierOperators:
 
     def forces(self, U: np.ndarray) -> np.ndarray:
         """Journal forces at the samples, (2 nb, N)."""
+        if self._last is not None and np.array_equal(self._last[0], U):
+            return self._last[1]  # the residual was just evaluated here
         F, _, _ = evaluate(self.kernel, U, U @ self.Dt.T, self.system.p)
         return F
 
@@ -154,6 +174,7 @@ def solve_fourier(
     tol: float = 1e-10,
     max_iter: int = 50,
     grow_above: float | None = None,
+    reuse: FourierOperators | None = None,
 ) -> tuple[np.ndarray | None, np.ndarray, int, float, FourierOperators]:
     """Newton on the journal samples.  Returns ``(Q, U, iterations, residual, operators)``.
 
@@ -162,9 +183,9 @@ def solve_fourier(
     certain to exceed ``grow_above``: the caller then needs more harmonics, and the
     converged solution at H would only serve as its guess.  "Certain" bounds the converged
     amplitudes by the current ones plus twice the Newton step (its error, once Newton
-    converges quadratically).
+    converges quadratically).  ``reuse``: see :class:`FourierOperators`.
     """
-    ops = FourierOperators(system, period_multiple, H)
+    ops = FourierOperators(system, period_multiple, H, reuse)
     U = ops.U_unb.copy() if U0 is None else np.asarray(U0, dtype=float).copy()
     limit = _journal_limit(system)
     nb2, N = ops.nb2, ops.N
@@ -184,8 +205,7 @@ def solve_fourier(
         alpha = 1.0
         if limit is not None:
             s0, clear = limit
-            for j in range(N):
-                alpha = min(alpha, step_to_boundary(s0 + U[:, j], dU[:, j], clear))
+            alpha = step_to_boundary(s0[:, None] + U, dU, clear)
         norm0 = np.abs(R).max()
         for _ in range(40):
             R_new, J_new = ops.residual(U + alpha * dU)

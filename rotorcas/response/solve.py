@@ -18,6 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .._compiled import fast
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 
@@ -93,8 +94,7 @@ class LinearResponseSolver:
         Kb = np.zeros((2 * nb, 2 * nb))
         Cb = np.zeros((2 * nb, 2 * nb))
         for j, (_, _, brg) in enumerate(self.model.bearings):
-            _, J = brg.jacobian_function(s[2 * j], s[2 * j + 1], 0.0, 0.0, speed)
-            J = J.full()
+            _, J = fast(brg.jacobian_function)(s[2 * j], s[2 * j + 1], 0.0, 0.0, speed)
             Kb[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = -J[:, :2]
             Cb[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = -J[:, 2:]
         return Kb, Cb, s

@@ -1,0 +1,103 @@
+"""The monodromy assembled in second-order form equals a textbook Radau IIA monodromy.
+
+The reference collocates the variational equation interval by interval as the textbook
+states it, with no eigendecomposition of the Butcher matrix, no condensation on the journals
+and no inverse mass matrix: the stage equations
+
+    Q_i = q + h sum_j a_ij V_j,    M V_i = M v + h sum_j a_ij (-K Q_j - D V_j + E^T f_j),
+    f_j = J_u,j E Q_j + J_v,j E V_j,
+
+one dense solve of size 2 n d per interval, and the end of the interval is the last stage
+(Radau IIA is stiffly accurate).  :class:`RadauMonodromy` must give the same product, and
+the first-order :class:`IntervalOperators` (through M^-1) the same multipliers.
+"""
+
+import numpy as np
+import pytest
+
+import rotorcas as rc
+from rotorcas.dynamics import dynamic_system
+from rotorcas.periodic import (
+    FLOQUET,
+    CollocationScheme,
+    _journal_jacobians,
+    _journal_states,
+    floquet_multipliers,
+)
+from rotorcas.periodic.collocation import IntervalOperators, butcher
+from rotorcas.periodic.monodromy import RadauMonodromy
+
+from .conftest import PROBLEMS
+
+
+def textbook_monodromy(system, period, scheme, Jf):
+    c, a, _ = butcher(scheme.degree, "radau")
+    N, d, n = scheme.intervals, c.size, system.n
+    h = period / N
+    M, D, K, E = system.M, system.D, system.K, system.E
+    nb2 = E.shape[0]
+    mono = np.eye(2 * n)
+    for k in range(N):
+        # unknowns (Q_1..Q_d, V_1..V_d); right-hand side for the start (q, v) = identity
+        A = np.zeros((2 * n * d, 2 * n * d))
+        B = np.zeros((2 * n * d, 2 * n))
+        for i in range(d):
+            qi, vi = slice(i * n, (i + 1) * n), slice((d + i) * n, (d + i + 1) * n)
+            A[qi, qi] += np.eye(n)
+            A[vi, vi] += M
+            B[qi, :n] = np.eye(n)
+            B[vi, n:] = M
+            for j in range(d):
+                qj, vj = slice(j * n, (j + 1) * n), slice((d + j) * n, (d + j + 1) * n)
+                Ju, Jv = Jf[k, j][:, :nb2], Jf[k, j][:, nb2:]
+                A[qi, vj] -= h * a[i, j] * np.eye(n)
+                A[vi, qj] += h * a[i, j] * (K - E.T @ Ju @ E)
+                A[vi, vj] += h * a[i, j] * (D - E.T @ Jv @ E)
+        X = np.linalg.solve(A, B)
+        last = d - 1
+        G = np.vstack([X[last * n : (last + 1) * n], X[(d + last) * n : (d + last + 1) * n]])
+        mono = G @ mono
+    return mono
+
+
+def _orbit_jacobians(rotor, speed, scheme):
+    system = dynamic_system(rotor, speed, "film")
+    orb = rc.periodic_orbit(system, floquet=False)
+    t = (orb.period / scheme.intervals) * (
+        np.arange(scheme.intervals)[:, None] + butcher(scheme.degree, "radau")[0][None, :])
+    Y = np.hstack([orb.q(t.ravel()) @ system.E.T, orb.qdot(t.ravel()) @ system.E.T])
+    return system, orb, _journal_jacobians(system, Y, scheme.intervals, scheme.degree)
+
+
+@pytest.mark.parametrize("name, speed", [("sarkar2010", 500.0), ("jeffcott", 809.0)])
+def test_second_order_monodromy_equals_the_textbook_collocation(name, speed):
+    rotor = rc.load_problem(PROBLEMS / f"{name}.toml").rotor
+    scheme = CollocationScheme(6, 4, "radau")  # small enough for the 2nd x 2nd reference
+    system, orb, Jf = _orbit_jacobians(rotor, speed, scheme)
+    ref = textbook_monodromy(system, orb.period, scheme, Jf)
+    got = RadauMonodromy(system, orb.period, scheme).monodromy(Jf)
+    scale = np.abs(ref).max()
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-10 * scale)
+    mu_ref = np.sort(np.abs(np.linalg.eigvals(ref)))[::-1][:12]
+    mu = np.sort(np.abs(np.linalg.eigvals(got)))[::-1][:12]
+    np.testing.assert_allclose(mu, mu_ref, rtol=0, atol=1e-11)
+    # the first-order operators (through M^-1) agree on the multipliers
+    first = IntervalOperators(system, orb.period, scheme).monodromy(Jf)
+    mu_first = np.sort(np.abs(np.linalg.eigvals(first)))[::-1][:12]
+    np.testing.assert_allclose(mu_first, mu_ref, rtol=0, atol=1e-10)
+
+
+def test_default_floquet_multipliers_match_the_first_order_operators(paper_rotor):
+    orb = rc.periodic_orbit(paper_rotor, speed=500.0)
+    system = orb.system
+    coef = (orb.coefficients @ system.E.T).T
+    ops = IntervalOperators(system, orb.period, FLOQUET)
+    Y = _journal_states(coef, system.speed, ops.tau)
+    Jf = _journal_jacobians(system, Y, ops.N, ops.d)
+    mu_first = np.linalg.eigvals(ops.monodromy(Jf))
+    mu_first = mu_first[np.argsort(-np.abs(mu_first))]
+    np.testing.assert_allclose(np.abs(orb.floquet_multipliers[:12]), np.abs(mu_first[:12]),
+                               rtol=0, atol=1e-9)
+    # Legendre points still take the first-order route
+    leg = floquet_multipliers(system, orb.period, coef, CollocationScheme(16, 6, "legendre"))
+    np.testing.assert_allclose(np.abs(leg[:6]), np.abs(mu_first[:6]), rtol=0, atol=1e-7)
