@@ -63,7 +63,8 @@ DENSE_BELOW = 60
 
 def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.ndarray,
                         scheme: CollocationScheme = FLOQUET, dense: bool | None = None,
-                        warm: dict[str, np.ndarray] | None = None) -> np.ndarray:
+                        warm: dict[str, np.ndarray] | None = None,
+                        jacobian_samples: np.ndarray | None = None) -> np.ndarray:
     """Floquet multipliers of the orbit whose journals have these Fourier coefficients, from
     the monodromy of the Radau IIA collocation of the variational equation.
 
@@ -74,25 +75,56 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     Arnoldi on the matrix-free monodromy (:mod:`rotorcas.periodic.floquet`, O(n) per
     product); None (default) picks dense below :data:`DENSE_BELOW` coordinates.  ``warm``
     carries the Arnoldi start from one orbit to the next along a branch.
+
+    ``jacobian_samples`` (N_s, nb2, 2 nb2): the film Jacobians at N_s = 2H + 1 equispaced
+    times of the period, as the Fourier solve has them.  Where their trigonometric series has
+    decayed (its top two harmonics below :data:`JACOBIAN_TAIL` of its largest coefficient,
+    which bounds the interpolation error), the Jacobians at the collocation points are
+    interpolated from them instead of evaluated; otherwise they are evaluated.
     """
     if dense is None:
         dense = system.n < DENSE_BELOW or system.journal_columns is None
+    c = _butcher_nodes(scheme)
+    h = period / scheme.intervals
+    tau = (h * np.arange(scheme.intervals)[:, None] + c[None, :] * h).ravel()
+    Y = _journal_states(journal_coef, 2 * np.pi / period, tau)
+    Jf = None
+    if jacobian_samples is not None:
+        Jf = _interpolated_jacobians(jacobian_samples, 2 * np.pi / period, tau, scheme)
     if not dense and system.E.shape[0]:
         from .floquet import leading_multipliers
 
-        c = _butcher_nodes(scheme)
-        h = period / scheme.intervals
-        tau = (h * np.arange(scheme.intervals)[:, None] + c[None, :] * h).ravel()
-        Y = _journal_states(journal_coef, 2 * np.pi / period, tau)
-        return leading_multipliers(system, period, scheme, Y, warm=warm)
+        return leading_multipliers(system, period, scheme, Y, warm=warm, Jf=Jf)
     ops: IntervalOperators | RadauMonodromy
     if scheme.points == "radau":  # assembled in second-order form, without M^-1
         ops = RadauMonodromy(system, period, scheme)
     else:
         ops = IntervalOperators(system, period, scheme)
-    Y = _journal_states(journal_coef, 2 * np.pi / period, ops.tau)
-    mu = np.linalg.eigvals(ops.monodromy(_journal_jacobians(system, Y, ops.N, ops.d)))
+    if Jf is None:
+        Jf = _journal_jacobians(system, Y, ops.N, ops.d)
+    mu = np.linalg.eigvals(ops.monodromy(Jf))
     return mu[np.argsort(-np.abs(mu))]
+
+
+#: largest relative size of the top two harmonics of the film Jacobians' samples for which
+#: the collocation points' Jacobians are interpolated (the interpolation error is about this)
+JACOBIAN_TAIL = 1e-12
+
+
+def _interpolated_jacobians(samples: np.ndarray, w0: float, tau: np.ndarray,
+                            scheme: CollocationScheme) -> np.ndarray | None:
+    """Jacobians (N, d, nb2, 2 nb2) at the times ``tau`` from equispaced samples, or None
+    when the samples' series has not decayed enough for interpolation."""
+    Ns = samples.shape[0]
+    if Ns < 5 or Ns % 2 == 0 or samples.shape[1] == 0:
+        return None
+    H = (Ns - 1) // 2
+    coef = (np.fft.fft(samples.reshape(Ns, -1), axis=0) / Ns)[: H + 1]
+    amp = np.abs(coef).max(axis=1)
+    if amp[H - 1 :].max() > JACOBIAN_TAIL * amp.max():
+        return None
+    d = tau.size // scheme.intervals
+    return fourier_series(coef, w0, tau).reshape(scheme.intervals, d, *samples.shape[1:])
 
 
 def _journal_jacobians(system: DynamicSystem, Y: np.ndarray, N: int, d: int) -> np.ndarray:
@@ -238,6 +270,7 @@ def periodic_orbit(
             raise ConvergenceError("the Fourier solve ended without an orbit", solver="fourier",
                                    status="internal")
         coefficients = Q
+        samples = ops.jacobian_samples(U) if floquet else None
     else:
         scheme = CollocationScheme(intervals, degree, points)
         x0 = _collocation_guess(system, period, scheme, guess)
@@ -249,10 +282,12 @@ def periodic_orbit(
             coefficients = coefficients[:-1]
         coef = (coefficients @ system.E.T).T
         info.update(iterations=it, scheme=scheme, monodromy_scheme=scheme)
+        samples = None
     if floquet:
         mu = floquet_multipliers(system, period, coef,
                                  CollocationScheme(FLOQUET.intervals * k, FLOQUET.degree,
-                                                   FLOQUET.points))
+                                                   FLOQUET.points),
+                                 jacobian_samples=samples)
         stable, loss = classify_multipliers(mu)
     else:
         mu, stable, loss = np.zeros(0, complex), None, None  # not computed: unknown

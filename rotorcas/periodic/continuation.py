@@ -241,15 +241,18 @@ def _floquet(ops: FourierOperators, U: np.ndarray, accurate: bool = False,
 
     period = 2 * np.pi / ops.w0
     coef = _journal_coefficients(U)
+    samples = ops.jacobian_samples(U)  # interpolated to the collocation points if smooth
     if not accurate:
         cheap = CollocationScheme(MONITOR[0] * ops.k, MONITOR[1], "radau")
         mu = floquet_multipliers(ops.system, period, coef, cheap,
-                                 warm=None if warm is None else warm.setdefault("cheap", {}))
+                                 warm=None if warm is None else warm.setdefault("cheap", {}),
+                                 jacobian_samples=samples)
         if np.min(np.abs(np.abs(mu) - 1.0)) > 1e-3:
             return mu
     scheme = CollocationScheme(FLOQUET.intervals * ops.k, FLOQUET.degree, FLOQUET.points)
     return floquet_multipliers(ops.system, period, coef, scheme,
-                               warm=None if warm is None else warm.setdefault("accurate", {}))
+                               warm=None if warm is None else warm.setdefault("accurate", {}),
+                               jacobian_samples=samples)
 
 
 def _end_point(tr: _Tracker, a: tuple[np.ndarray, float], b: tuple[np.ndarray, float],

@@ -47,10 +47,12 @@ class SparseMonodromy:
         The collocation of the variational equation.
     Y : ndarray (N * d, 2 nb2)
         Journal displacements and velocities at the collocation points, interval-major.
+    Jf : ndarray (N, d, nb2, 2 nb2), optional
+        The film Jacobians at those points, if already known (else evaluated at Y).
     """
 
     def __init__(self, system: DynamicSystem, period: float, scheme: CollocationScheme,
-                 Y: np.ndarray) -> None:
+                 Y: np.ndarray, Jf: np.ndarray | None = None) -> None:
         c, a, b = _butcher(int(scheme.degree), scheme.points)
         N, d = scheme.intervals, c.size
         n, nb2 = system.n, system.E.shape[0]
@@ -119,9 +121,10 @@ class SparseMonodromy:
         Phi_F[1] = np.einsum("rj,rnf->njf", Wc, Z).real
         self.Phi_F = Phi_F.reshape(2 * n, d * nb2)
         # the film Jacobians at the collocation points, interval by interval
-        kernel = force_kernel(system, N * d)
-        _, Ju, Jv = evaluate(kernel, Y[:, :nb2].T, Y[:, nb2:].T, system.p)
-        Jf = np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
+        if Jf is None:
+            kernel = force_kernel(system, N * d)
+            _, Ju, Jv = evaluate(kernel, Y[:, :nb2].T, Y[:, nb2:].T, system.p)
+            Jf = np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
         blk = np.zeros((N, d * nb2, d * 2 * nb2))
         for i in range(d):
             blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
@@ -168,6 +171,7 @@ class SparseMonodromy:
 
 def leading_multipliers(system: DynamicSystem, period: float, scheme: CollocationScheme,
                         Y: np.ndarray, count: int = LEADING, tol: float = 1e-12,
+                        Jf: np.ndarray | None = None,
                         warm: dict[str, np.ndarray] | None = None) -> np.ndarray:
     """The ``count`` Floquet multipliers of largest modulus, by decreasing modulus, from
     ARPACK on the matrix-free :class:`SparseMonodromy`.
@@ -175,7 +179,7 @@ def leading_multipliers(system: DynamicSystem, period: float, scheme: Collocatio
     ``warm``: a dict carried along a branch; its "v0" (the sum of the last orbit's leading
     Floquet vectors) starts the Arnoldi iteration, which then needs about one factorisation
     instead of two or three, and is replaced by this orbit's."""
-    op = SparseMonodromy(system, period, scheme, Y)
+    op = SparseMonodromy(system, period, scheme, Y, Jf)
     n2 = 2 * op.n
     k = min(count, n2 - 2)
     A = spla.LinearOperator((n2, n2), matvec=op.apply, dtype=float)

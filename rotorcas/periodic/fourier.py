@@ -110,13 +110,14 @@ class FourierOperators:
         self.U_unb = np.real(np.outer(system.E @ self.X_unb, np.exp(1j * system.speed * self.t)))
         self.kernel = force_kernel(system, N)
         self.nb2 = nb2
-        self._last: tuple[np.ndarray, np.ndarray] | None = None  # (U, F(U)) of the last call
+        # (U, F, Ju, Jv) of the last residual: the forces and Jacobians at the solution
+        self._last: tuple[np.ndarray, ...] | None = None
 
     def residual(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """R(U) (vec, sample-major) and dR/dU."""
         V = U @ self.Dt.T
         F, Ju, Jv = evaluate(self.kernel, U, V, self.system.p)
-        self._last = (U.copy(), F)
+        self._last = (U.copy(), F, Ju, Jv)
         nb2, N = self.nb2, self.N
         R = U.T.ravel() - self.L @ F.T.ravel() - self.U_unb.T.ravel()
         # dF/dU: block diagonal in the displacements, and through U' = U Dt^T the velocity
@@ -132,6 +133,14 @@ class FourierOperators:
             return self._last[1]  # the residual was just evaluated here
         F, _, _ = evaluate(self.kernel, U, U @ self.Dt.T, self.system.p)
         return F
+
+    def jacobian_samples(self, U: np.ndarray) -> np.ndarray:
+        """Film Jacobians [dF/dU, dF/dU'] at the samples, (N, 2 nb, 4 nb)."""
+        if self._last is not None and np.array_equal(self._last[0], U):
+            Ju, Jv = self._last[2], self._last[3]
+        else:
+            _, Ju, Jv = evaluate(self.kernel, U, U @ self.Dt.T, self.system.p)
+        return np.concatenate([Ju, Jv], axis=2)
 
     def coefficients(self, U: np.ndarray) -> np.ndarray:
         """Q_m (m = 0..H) of the full reduced coordinates from the converged journals."""

@@ -101,3 +101,43 @@ def test_default_floquet_multipliers_match_the_first_order_operators(paper_rotor
     # Legendre points still take the first-order route
     leg = floquet_multipliers(system, orb.period, coef, CollocationScheme(16, 6, "legendre"))
     np.testing.assert_allclose(np.abs(leg[:6]), np.abs(mu_first[:6]), rtol=0, atol=1e-7)
+
+
+@pytest.mark.parametrize("name, speed", [("sarkar2010", 500.0), ("sarkar2010", 300.0),
+                                         ("jeffcott", 809.0)])
+def test_jacobians_interpolated_from_the_fourier_samples_give_the_same_multipliers(name,
+                                                                                   speed):
+    from rotorcas.periodic import _interpolated_jacobians
+
+    rotor = rc.load_problem(PROBLEMS / f"{name}.toml").rotor
+    orb = rc.periodic_orbit(rotor, speed=speed)  # the default: interpolated where smooth
+    system = orb.system
+    coef = (orb.coefficients @ system.E.T).T
+    evaluated = floquet_multipliers(system, orb.period, coef)
+    np.testing.assert_allclose(orb.floquet_multipliers, evaluated, rtol=0, atol=1e-11)
+    # the interpolation itself: against the kernel at the collocation points
+    H = orb.info["harmonics"]
+    t = orb.period * np.arange(2 * H + 1) / (2 * H + 1)
+    Ys = np.hstack([orb.q(t) @ system.E.T, orb.qdot(t) @ system.E.T])
+    samples = _journal_jacobians(system, Ys, t.size, 1)[:, 0]
+    ops = RadauMonodromy(system, orb.period, FLOQUET)
+    got = _interpolated_jacobians(samples, system.speed, ops.tau, FLOQUET)
+    Y = np.hstack([orb.q(ops.tau) @ system.E.T, orb.qdot(ops.tau) @ system.E.T])
+    ref = _journal_jacobians(system, Y, ops.N, ops.d)
+    assert got is not None
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+
+
+def test_jacobian_samples_that_have_not_decayed_are_not_interpolated():
+    from rotorcas.periodic import _interpolated_jacobians
+
+    t = np.arange(25) / 25
+    samples = np.zeros((25, 2, 4))
+    samples[:, 0, 0] = 1.0 + 1e-9 * np.cos(2 * np.pi * 12 * t)  # a top harmonic of 1e-9
+    tau = np.linspace(0.0, 1.0, 96, endpoint=False)
+    scheme = CollocationScheme(16, 6, "radau")
+    assert _interpolated_jacobians(samples, 2 * np.pi, tau, scheme) is None
+    samples[:, 0, 0] = 1.0 + 1e-3 * np.cos(2 * np.pi * 3 * t)  # decayed: interpolated exactly
+    got = _interpolated_jacobians(samples, 2 * np.pi, tau, scheme)
+    np.testing.assert_allclose(got.reshape(96, 2, 4)[:, 0, 0],
+                               1.0 + 1e-3 * np.cos(2 * np.pi * 3 * tau), rtol=0, atol=1e-15)
