@@ -19,7 +19,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._cache import cached_for
-from .stepping import Progress, chunked, outputs_or_interrupt
+from .._compiled import fast
+from .stepping import Progress, chunked
 from .system import DynamicSystem
 
 __all__ = ["journal_newton_function", "newmark_banded", "newmark_operators", "newmark_step",
@@ -139,14 +140,12 @@ def newmark_banded(system: DynamicSystem, dt: float, n_newton: int, x0: np.ndarr
     SB = lu.solve(E.T.copy()) if nb2 else np.zeros((n, 0))
     W = E @ SB
     fc, fs = system.unbalance.real, -system.unbalance.imag
-    newton = journal_newton_function(system, n_newton)
+    newton = fast(journal_newton_function(system, n_newton))
     n_steps = t.size - 1
     X = np.empty((n_steps + 1, 3 * n))
     X[0] = x0
     corr = np.zeros((n_steps, max(n_newton, 1)))
     w, p = system.speed, system.p
-    Wdm = ca.DM(W)
-    pdm = ca.DM(p)
 
     def advance(done: int, m: int) -> None:
         q, v, a = X[done, :n], X[done, n : 2 * n], X[done, 2 * n :]
@@ -157,9 +156,10 @@ def newmark_banded(system: DynamicSystem, dt: float, n_newton: int, x0: np.ndarr
             qn = lu.solve(rhs)
             if nb2:
                 # a Ctrl-C inside the compiled call comes back as None outputs
-                fj, cj = outputs_or_interrupt(newton(E @ qn, E @ q, E @ v, Wdm, pdm, dt))
-                qn = qn + SB @ fj.full().ravel()
-                corr[i] = cj.full().ravel()
+                # through buffers: the generic call's conversions cost more than the step
+                fj, cj = newton(E @ qn, E @ q, E @ v, W, p, dt)
+                qn = qn + SB @ fj.ravel()
+                corr[i] = cj.ravel()
             vn = 2.0 / dt * (qn - q) - v
             an = 4.0 / dt**2 * (qn - q - dt * v) - a
             X[i + 1, :n], X[i + 1, n : 2 * n], X[i + 1, 2 * n :] = qn, vn, an

@@ -54,23 +54,24 @@ def test_banded_newmark_stops_when_the_progress_callback_says_so():
 
 
 def test_banded_newmark_keeps_the_chunks_before_a_ctrl_c(monkeypatch):
-    """A Ctrl-C inside the journals' compiled Newton call (CasADi then returns None outputs)
-    stops the banded route as an interrupt, keeping the chunks done, as the compiled route does."""
-    import casadi as ca
+    """A Ctrl-C during the journals' compiled Newton call (called through buffers, so the
+    interrupt is raised in Python when the call returns) stops the banded route as an
+    interrupt, keeping the chunks done, as the compiled route does."""
+    from rotorcas._compiled import FastFunction
 
     rotor = rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
     kw = {"t_end": 300 * 5e-5, "dt": 5e-5, "nonlinearity": "film", "chunk": 100}
     full = rc.simulate(rotor, 400.0, **kw)
-    original, calls = ca.Function.call, {"n": 0}
+    original, calls = FastFunction.__call__, {"n": 0}
 
-    def call(self, *args, **kwargs):
-        if self.name() == "journal_newton":
+    def call(self, *args):
+        if self.function.name() == "journal_newton":
             calls["n"] += 1
             if calls["n"] > 150:  # in the second chunk
-                return [None] * self.n_out()
-        return original(self, *args, **kwargs)
+                raise KeyboardInterrupt
+        return original(self, *args)
 
-    monkeypatch.setattr(ca.Function, "call", call)
+    monkeypatch.setattr(FastFunction, "__call__", call)
     part = rc.simulate(rotor, 400.0, **kw)
     assert full.stats["newmark"] == "banded" and full.completed and not part.completed
     assert part.t.size == 101
