@@ -17,7 +17,8 @@ each mesh the script prints the wall time of, as a user calls them:
 Then, on the paper's example, simulate(t_end=2, dt=5e-5, newmark, film) / periodic_orbit
 (speed=500) and the cold static solve.  BLAS threads are pinned to 1 (threadpoolctl).
 
-Timings are wall time (best of 3 where cheap); ``--clock cpu`` measures the process's CPU
+Timings are wall time (best of 3 where cheap; on the paper example best of 20 periodic orbits
+and of 2 transients); ``--clock cpu`` measures the process's CPU
 time instead (BLAS is pinned to one thread, so on a quiet machine the two agree; on a busy
 shared machine CPU time is the steadier figure).
 
@@ -132,10 +133,11 @@ def paper(quick: bool) -> None:
     rc.static(rotor, speed=500.0)
     cold = best(lambda: rc.static(rotor, speed=500.0), 10)[1]
     rc.periodic_orbit(rotor, speed=500.0)
-    _, t_orb = best(lambda: rc.periodic_orbit(rotor, speed=500.0), 10)
+    _, t_orb = best(lambda: rc.periodic_orbit(rotor, speed=500.0), 20)
     t_end = 0.5 if quick else 2.0
+    # best of two for the transient too: on a shared machine both sides are best-of
     _, t_sim = best(lambda: rc.simulate(rotor, speed=500.0, t_end=t_end, dt=5e-5,
-                                        method="newmark", nonlinearity="film"), 1)
+                                        method="newmark", nonlinearity="film"), 2)
     t_sim *= 2.0 / t_end
     print("\npaper example (problems/sarkar2010.toml), as a user calls them")
     print(f"  static, cold                              {cold * 1e3:9.2f} ms")

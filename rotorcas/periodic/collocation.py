@@ -29,7 +29,8 @@ from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
 from .first_order import FirstOrder, evaluate, force_kernel
 
-__all__ = ["POINTS", "CollocationScheme", "IntervalOperators", "butcher", "solve_collocation"]
+__all__ = ["POINTS", "CollocationScheme", "IntervalMaps", "IntervalOperators", "butcher",
+           "solve_collocation", "stage_blocks"]
 
 POINTS = ("radau", "legendre")
 
@@ -98,7 +99,47 @@ def _shifted_inverses(A0: np.ndarray, shifts: np.ndarray) -> np.ndarray:
     return np.concatenate([top, bottom], axis=1)
 
 
-class IntervalOperators:
+def stage_blocks(Jf: np.ndarray) -> np.ndarray:
+    """Block-diagonal journal Jacobians (N, d nb2, d 2 nb2) of every interval from the
+    Jacobians Jf (N, d, nb2, 2 nb2) at its collocation points."""
+    N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
+    blk = np.zeros((N, d * nb2, d * 2 * nb2))
+    for i in range(d):
+        blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
+    return blk
+
+
+class IntervalMaps:
+    """The transitions and monodromy of a collocation whose intervals condense to
+
+        x_next = Phi_x x + Phi_F f,   C X = CP x + CQ f,   f = blk C X
+
+    (attributes ``Phi_x``, ``Phi_F``, ``CP``, ``CQ`` and the sizes ``n2``), so that
+    G_k = Phi_x + Phi_F W_k CP with W_k = blk_k (I - CQ blk_k)^-1."""
+
+    Phi_x: np.ndarray
+    Phi_F: np.ndarray
+    CP: np.ndarray
+    CQ: np.ndarray
+    n2: int
+
+    def transitions(self, Jf: np.ndarray) -> np.ndarray:
+        """G_k = dx_{k+1}/dx_k of every interval given the force Jacobians at its points."""
+        blk = stage_blocks(Jf)
+        A = np.eye(self.CQ.shape[0])[None] - self.CQ[None] @ blk
+        # W_k = blk A_k^-1 from the transposed systems: d nb2 right-hand sides, not 2n
+        W = np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)
+        return self.Phi_x[None] + self.Phi_F[None] @ (W @ self.CP[None])
+
+    def monodromy(self, Jf: np.ndarray) -> np.ndarray:
+        """Product G_{N-1} ... G_0."""
+        M = np.eye(self.n2)
+        for G in self.transitions(Jf):
+            M = G @ M
+        return M
+
+
+class IntervalOperators(IntervalMaps):
     """The condensed collocation operators of one system, period and scheme."""
 
     def __init__(self, system: DynamicSystem, period: float, scheme: CollocationScheme) -> None:
@@ -162,23 +203,6 @@ class IntervalOperators:
         """Re(CRg exp(i Omega t_k)) for every interval: (N, d * 2 nb2)."""
         return np.real(np.exp(1j * self.speed * self.t)[:, None] * self.CRg[None, :])
 
-    def transitions(self, Jf: np.ndarray) -> np.ndarray:
-        """G_k = dx_{k+1}/dx_k of every interval given the force Jacobians at its points."""
-        N, d, nb2 = self.N, self.d, self.nb2
-        blk = np.zeros((N, d * nb2, d * 2 * nb2))
-        for i in range(d):
-            blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
-        A = np.eye(d * 2 * nb2)[None] - self.CQ[None] @ blk
-        dY = np.linalg.solve(A, np.broadcast_to(self.CP, (N, *self.CP.shape)))
-        return self.Phi_x[None] + self.Phi_F[None] @ (blk @ dY)
-
-    def monodromy(self, Jf: np.ndarray) -> np.ndarray:
-        """Product G_{N-1} ... G_0."""
-        M = np.eye(self.n2)
-        for G in self.transitions(Jf):
-            M = G @ M
-        return M
-
 
 def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forcing: np.ndarray,
                      tol: float, max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -193,9 +217,7 @@ def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forci
         scale = max(np.abs(Y).max(), 1e-300)
         if np.abs(R).max() <= tol * scale:
             return Y, F, Jf
-        blk = np.zeros((N, d * nb2, d * 2 * nb2))
-        for i in range(d):
-            blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
+        blk = stage_blocks(Jf)
         A = np.eye(d * 2 * nb2)[None] - ops.CQ[None] @ blk
         Y = Y - np.linalg.solve(A, R[..., None])[..., 0].reshape(Y.shape)
     raise ConvergenceError("the collocation interval equations did not converge",

@@ -25,7 +25,7 @@ import scipy.sparse.linalg as spla
 from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .collocation import CollocationScheme, _butcher
+from .collocation import CollocationScheme, _butcher, stage_blocks
 from .first_order import evaluate, force_kernel
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
@@ -125,9 +125,7 @@ class SparseMonodromy:
             kernel = force_kernel(system, N * d)
             _, Ju, Jv = evaluate(kernel, Y[:, :nb2].T, Y[:, nb2:].T, system.p)
             Jf = np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
-        blk = np.zeros((N, d * nb2, d * 2 * nb2))
-        for i in range(d):
-            blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
+        blk = stage_blocks(Jf)
         A = np.eye(d * 2 * nb2)[None] - self.CQ[None] @ blk
         # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx)
         self.W = np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)

@@ -30,12 +30,12 @@ import numpy as np
 import scipy.linalg as sla
 
 from ..dynamics.system import DynamicSystem
-from .collocation import CollocationScheme, _butcher
+from .collocation import CollocationScheme, IntervalMaps, _butcher
 
 __all__ = ["RadauMonodromy"]
 
 
-class RadauMonodromy:
+class RadauMonodromy(IntervalMaps):
     """The interval matrices of one system, period and Radau IIA scheme.
 
     Parameters
@@ -104,22 +104,3 @@ class RadauMonodromy:
         self.CQ = CQ.reshape(d * 2 * nb2, d * nb2)
         self.N, self.d, self.nb2, self.n2 = N, d, nb2, 2 * n
         self.tau = (h * np.arange(N)[:, None] + c[None, :] * h).ravel()
-
-    def transitions(self, Jf: np.ndarray) -> np.ndarray:
-        """G_k of every interval from the force Jacobians Jf (N, d, nb2, 2 nb2) at its points."""
-        N, d, nb2 = self.N, self.d, self.nb2
-        blk = np.zeros((N, d * nb2, d * 2 * nb2))
-        for i in range(d):
-            blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
-        A = np.eye(d * 2 * nb2)[None] - self.CQ[None] @ blk
-        # W_k = blk A_k^-1 from the transposed systems: d nb2 right-hand sides, not 2n
-        W = np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)
-        return self.Phi_x[None] + self.Phi_F[None] @ (W @ self.CP[None])
-
-    def monodromy(self, Jf: np.ndarray) -> np.ndarray:
-        """The product G_{N-1} ... G_0."""
-        G = self.transitions(Jf)
-        M = G[0]
-        for Gk in G[1:]:
-            M = Gk @ M
-        return M
