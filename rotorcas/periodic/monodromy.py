@@ -27,7 +27,6 @@ ill-conditioned).
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 
 from ..dynamics.system import DynamicSystem
 from .collocation import CollocationScheme, IntervalMaps, _butcher
@@ -58,7 +57,7 @@ class RadauMonodromy(IntervalMaps):
         lam, V = np.linalg.eig(a)
         Vi = np.linalg.inv(V)
         # one shift of each conjugate pair (the one with Im > 0) and the real shifts
-        keep = [r for r in range(d) if lam[r].imag > 0 or (lam[r].imag == 0)]
+        keep = [r for r in range(d) if lam[r].imag >= 0]  # real eigenvalues: imag exactly 0
         weight = np.array([2.0 if lam[r].imag > 0 else 1.0 for r in keep])
         s = h * lam[keep]
         beta = (Vi @ np.ones(d))[keep]
@@ -66,17 +65,14 @@ class RadauMonodromy(IntervalMaps):
         u = len(keep)
         # the linear part, y2_r = beta_r S_r^-1 [-s_r K | M] x, and the force part,
         # y2_r = S_r^-1 E^T g_r, from one factorisation per kept shift
-        rhs = np.empty((n, 2 * n + nb2), dtype=complex)
-        Y2x = np.empty((u, n, 2 * n), dtype=complex)
-        Z = np.empty((u, n, nb2), dtype=complex)
-        for r in range(u):
-            rhs[:, :n] = -s[r] * K
-            rhs[:, n : 2 * n] = M
-            rhs[:, 2 * n :] = E.T
-            sol = sla.lu_solve(sla.lu_factor(M + s[r] * D + s[r] ** 2 * K), rhs,
-                               check_finite=False)
-            Y2x[r] = beta[r] * sol[:, : 2 * n]
-            Z[r] = sol[:, 2 * n :]
+        S = M[None] + s[:, None, None] * D[None] + (s * s)[:, None, None] * K[None]
+        rhs = np.empty((u, n, 2 * n + nb2), dtype=complex)
+        rhs[:, :, :n] = -s[:, None, None] * K[None]
+        rhs[:, :, n : 2 * n] = M[None]
+        rhs[:, :, 2 * n :] = E.T[None]
+        sol = np.linalg.solve(S, rhs)  # one batched LU for the kept shifts
+        Y2x = beta[:, None, None] * sol[:, :, : 2 * n]
+        Z = sol[:, :, 2 * n :]
         # Y1 = p + s Y2 for the right-hand side (beta x1, beta x2) and (0, E^T g)
         sel_q = np.hstack([np.eye(n), np.zeros((n, n))])  # x -> x1 = q
         EY2x = E @ Y2x  # (u, nb2, 2n)
