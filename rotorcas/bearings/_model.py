@@ -217,7 +217,12 @@ class FilmForceModel:
         for it in range(_MAX_ITER):
             if rn <= _TOL:
                 return u, rn, it, "converged"
-            d = np.linalg.solve(J, -r) if np.all(np.isfinite(J)) else np.full(2, np.nan)
+            # the 2x2 step by Cramer's rule (a general solve costs more than the film call, and
+            # an exactly singular J gives a non-finite step here instead of an exception)
+            det = J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                d = np.array([r[1] * J[0, 1] - r[0] * J[1, 1],
+                              r[0] * J[1, 0] - r[1] * J[0, 0]]) / det
             if not np.all(np.isfinite(d)):
                 return u, rn, it, "singular_jacobian"
             ud, dd = float(u @ d), float(d @ d)
@@ -309,7 +314,8 @@ class FilmForceModel:
             J = fast(self.jacobian_function)(y, z, ydot, zdot, speed)[1]
             H = np.stack([h[:2, :2]
                           for h in fast(self.hessian_function)(y, z, ydot, zdot, speed)])
-        F0 = fast(self.function)(y, z, 0.0, 0.0, speed)[0].reshape(2)
+        F0 = (F if ydot == 0.0 and zdot == 0.0
+              else fast(self.function)(y, z, 0.0, 0.0, speed)[0]).reshape(2)
         theta = math.atan2(F0[1], F0[0])
         T = bar_transform(theta)
         K, C = -J[:, :2], -J[:, 2:]
