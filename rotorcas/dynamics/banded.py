@@ -39,6 +39,14 @@ class Pattern:
         n = int(dense[0].shape[0])
         return cls(rows, np.concatenate([[0], np.cumsum(np.bincount(cols, minlength=n))]), n)
 
+    def repeated(self, copies: int) -> Pattern:
+        """The pattern of a block-diagonal matrix of ``copies`` blocks of this pattern (banded
+        with the same bandwidths: one banded solve then serves several matrices)."""
+        nnz = self.rows.size
+        rows = np.concatenate([self.rows + k * self.n for k in range(copies)])
+        indptr = np.concatenate([[0]] + [self.indptr[1:] + k * nnz for k in range(copies)])
+        return Pattern(rows, indptr, copies * self.n)
+
     def values(self, A: np.ndarray) -> np.ndarray:
         """The entries of dense ``A`` on the pattern."""
         return A[self.rows, self.cols]

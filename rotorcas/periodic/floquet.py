@@ -68,15 +68,18 @@ class SparseMonodromy:
         # (I - c A0)^-1 through S(c) = M + c D + c^2 K; conjugate shifts give conjugate
         # solutions of conjugate right-hand sides, so only one of each pair is factorised
         self._lu: list[tuple[int, bool]] = []
-        self._factors: dict[int, BandedLU] = {}
         for i, s in enumerate(self.shifts):
             j = next((src for src, conj in self._lu if not conj
                       and abs(np.conj(self.shifts[src]) - s) <= 1e-12 * abs(s)), None)
             if j is not None and abs(s.imag) > 0 and j not in {src for src, c in self._lu if c}:
                 self._lu.append((j, True))
                 continue
-            self._factors[i] = BandedLU(P, (K * s * s + D * s + M).astype(complex))
             self._lu.append((i, False))
+        # the factorised shifts as one block-diagonal banded matrix: one solve per interval
+        # for all of them (the per-call overhead of a solve is most of its cost here)
+        kept = [i for i, (_, conj) in enumerate(self._lu) if not conj]
+        self._stacked = BandedLU(P.repeated(len(kept)), np.concatenate(
+            [(K * self.shifts[i] ** 2 + D * self.shifts[i] + M).astype(complex) for i in kept]))
         # x_{k+1} = x_k + sum_i w_i (X_i - x_k) with w = b^T a^-1 (w = e_d for Radau IIA)
         self.w = np.linalg.solve(a.T, b)
         self.n, self.nb2, self.d, self.N, self.h, self.a = n, nb2, d, N, h, a
@@ -108,7 +111,8 @@ class SparseMonodromy:
         # one solve Z_r = S(c_r)^-1 E^T per factorised shift gives them all
         Et = np.zeros((n, nb2))
         Et[cols, np.arange(nb2)] = 1.0
-        Z = np.stack([self._factors[i].solve(Et.astype(complex)) for i in self._unique])
+        u = len(self._unique)
+        Z = self._stacked.solve(np.tile(Et.astype(complex), (u, 1))).reshape(u, n, nb2)
         Cf = self._Vu[:, :, None] * (h * (self.Vi @ a))[self._unique][None]  # (d, u, d)
         ZJ = Z[:, cols]  # (u, nb2, nb2)
         CQ = np.empty((d, 2, nb2, d, nb2))
@@ -141,17 +145,17 @@ class SparseMonodromy:
         vec = x.ndim == 1
         x = x.reshape(2 * self.n, -1)
         n, cols, nb2 = self.n, self.cols, self.nb2
-        uniq, factors = self._unique, self._factors
+        uniq = self._unique
         a_q, c_q, c_v = self._a_q, self._c_q, self._c_v
         jq, jsq, jv = self._jq, self._jsq, self._jv
         m = x.shape[1]
         u = len(uniq)
         bu, bsu = self._bu, self._bsu
-        y2 = np.empty((u, n, m), dtype=complex)
+        stacked = self._stacked
         for k in range(self.N):
             Kx, Mx = self.Ksp @ x[:n], self.Msp @ x[n:]
-            for r, i in enumerate(uniq):
-                y2[r] = factors[i].solve(bu[r] * Mx - bsu[r] * Kx)
+            rhs = bu[:, None, None] * Mx[None] - bsu[:, None, None] * Kx[None]
+            y2 = stacked.solve(rhs.reshape(u * n, m)).reshape(u, n, m)
             x1 = x[:n]
             Yj = y2[:, cols].reshape(u, -1)  # (u, nb2 m)
             stages = np.empty((self.d, 2, nb2 * m))
