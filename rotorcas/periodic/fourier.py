@@ -121,10 +121,12 @@ class FourierOperators:
         nb2, N = self.nb2, self.N
         R = U.T.ravel() - self.L @ F.T.ravel() - self.U_unb.T.ravel()
         # dF/dU: block diagonal in the displacements, and through U' = U Dt^T the velocity
-        # Jacobians spread along the rows of Dt: block (j, l) = Jv_j Dt[j, l]
-        dF = np.einsum("jab,jl->jalb", Jv, self.Dt)
-        dF[np.arange(N), :, np.arange(N), :] += Ju
-        J = np.eye(N * nb2) - self.L @ dF.reshape(N * nb2, N * nb2)
+        # Jacobians spread along the rows of Dt: block (j, l) = Ju_j delta_jl + Jv_j Dt[j, l].
+        # L dF from that structure: N small products and one with Dt, not the dense
+        # (N nb2)^3 product (8x fewer operations with six bearings)
+        L3 = self.L.reshape(N * nb2, N, nb2).transpose(1, 0, 2)  # (sample j, row, a)
+        LdF = L3 @ Ju + (self.Dt.T @ (L3 @ Jv).reshape(N, -1)).reshape(N, N * nb2, nb2)
+        J = np.eye(N * nb2) - LdF.transpose(1, 0, 2).reshape(N * nb2, N * nb2)
         return R, J
 
     def forces(self, U: np.ndarray) -> np.ndarray:

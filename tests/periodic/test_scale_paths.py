@@ -112,3 +112,21 @@ def test_journal_records_of_both_builders_agree_and_round_trip(train_rotor):
     system = dynamic_system(train_rotor, 400.0, "film", eq)
     np.testing.assert_allclose(JournalParameters.positions(system.p),
                                np.ravel([(b.y, b.z) for b in eq.bearings]), rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("name, speed", [("sarkar2010", 500.0), ("industrial_train", 400.0)])
+def test_fourier_jacobian_equals_central_differences_of_the_residual(name, speed):
+    from rotorcas.periodic.fourier import FourierOperators
+
+    system = dynamic_system(rc.load_problem(PROBLEMS / f"{name}.toml").rotor, speed, "film")
+    ops = FourierOperators(system, 1, 8)
+    U = 0.8 * ops.U_unb  # a state off the orbit, so every term of the Jacobian matters
+    R, J = ops.residual(U)
+    rng = np.random.default_rng(6)
+    h = 1e-4 * np.abs(U).max()
+    for col in rng.choice(U.size, size=8, replace=False):
+        dU = np.zeros(U.size)
+        dU[col] = h  # sample-major, as R
+        step = dU.reshape(ops.N, ops.nb2).T
+        fd = (ops.residual(U + step)[0] - ops.residual(U - step)[0]) / (2 * h)
+        np.testing.assert_allclose(J[:, col], fd, rtol=0, atol=1e-6 * np.abs(J).max())
