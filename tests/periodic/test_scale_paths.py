@@ -121,7 +121,7 @@ def test_fourier_jacobian_equals_central_differences_of_the_residual(name, speed
     system = dynamic_system(rc.load_problem(PROBLEMS / f"{name}.toml").rotor, speed, "film")
     ops = FourierOperators(system, 1, 8)
     U = 0.8 * ops.U_unb  # a state off the orbit, so every term of the Jacobian matters
-    R, J = ops.residual(U)
+    _, J = ops.residual(U)
     rng = np.random.default_rng(6)
     h = 1e-4 * np.abs(U).max()
     for col in rng.choice(U.size, size=8, replace=False):
