@@ -365,3 +365,45 @@ def rotor_figure(rotor: object) -> Figure:
                  f"{model.T.shape[1]} after the constraints")
     ax.set_ylim(-4 * dmax, 4 * dmax)
     return fig
+
+
+def static_figure(eq: Any) -> Figure:
+    """The static equilibrium (:class:`~rotorcas.equilibrium.StaticSolution`): the shaft
+    line's deflection in y and z along x, with the rigid supports and the oil-film bearings
+    marked, and every journal's centre inside its clearance circle (in clearances, so that
+    bearings of different clearance share one circle)."""
+    model = eq.model
+    D = eq.D.reshape(-1, 4)
+    fig = Figure(figsize=(10, 3.8), layout="constrained")
+    grid = fig.add_gridspec(1, 3)
+    ax = fig.add_subplot(grid[0, : 2 if eq.bearings else 3])
+    ax.plot(model.x, 1e6 * D[:, 0], "C0.-", ms=3, label="y")
+    ax.plot(model.x, 1e6 * D[:, 1], "C1.-", ms=3, label="z")
+    for r in eq.reactions:
+        ax.plot([r.x], [0.0], "k^" if r.kind == "pinned" else "ks", ms=7)
+    for b in eq.bearings:
+        ax.axvline(b.x, color="C3", lw=4, alpha=0.3)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel(r"static displacement ($\mu$m)")
+    ax.set_title(f"static equilibrium at {eq.speed:g} rad/s (red: oil films, black: supports)")
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    if eq.bearings:
+        jx = fig.add_subplot(grid[0, 2])
+        phi = np.linspace(0, 2 * np.pi, 200)
+        jx.plot(np.cos(phi), np.sin(phi), "k-", lw=0.8)
+        clearances = {x: brg.clearance for _, x, brg in model.bearings}
+        for i, b in enumerate(eq.bearings):
+            c = clearances[b.x]
+            jx.plot([b.y / c], [b.z / c], "o", color=f"C{(i + 3) % 10}",
+                    label=f"x = {b.x:g} m, eps = {b.eccentricity:.3f}")
+        jx.plot([0], [0], "k+")
+        jx.set_aspect("equal")
+        jx.set_xlim(-1.1, 1.1)
+        jx.set_ylim(-1.1, 1.1)
+        jx.set_xlabel("journal y / clearance")
+        jx.set_ylabel("journal z / clearance")
+        jx.set_title("journal centres")
+        jx.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    return fig

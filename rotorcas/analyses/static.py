@@ -71,6 +71,12 @@ class StaticPresenter(Presenter):
     def arrays(self, result: StaticSolution) -> dict[str, np.ndarray]:
         return {"x": result.model.x, "D": result.D}
 
+    def figures(self, result: StaticSolution, **kw: Any) -> dict[str, Any]:
+        """The deflected shaft line and the journal centres (static.png)."""
+        from ..plot import static_figure
+
+        return {"static": static_figure(result)}
+
 
 register_presenter(StaticSolution, StaticPresenter())
 

@@ -191,7 +191,21 @@ def test_plot_returns_named_figures(results):
     assert len(figs["orbit"].axes[0].lines) >= 2
     assert set(results["simulate"].plot(x=0.4745)) == {"orbit_transient",
                                                        "spectrum_transient", "evolution"}
-    assert results["static"].plot() == {}
+    # the static figure draws the solution: the deflection in micrometres along the nodes
+    # and each journal centre in clearances
+    eq = results["static"]
+    fig = eq.plot()["static"]
+    shaft, journals = fig.axes
+    y_line, z_line = shaft.lines[:2]
+    np.testing.assert_array_equal(y_line.get_xdata(), eq.model.x)
+    np.testing.assert_allclose(y_line.get_ydata(), 1e6 * eq.D[0::4], rtol=1e-15)
+    np.testing.assert_allclose(z_line.get_ydata(), 1e6 * eq.D[1::4], rtol=1e-15)
+    b = eq.bearings[0]
+    clearance = eq.model.bearings[0][2].clearance
+    marker = journals.lines[1]
+    np.testing.assert_allclose([marker.get_xdata()[0], marker.get_ydata()[0]],
+                               [b.y / clearance, b.z / clearance], rtol=1e-15)
+    assert np.hypot(b.y, b.z) / clearance == pytest.approx(b.eccentricity, rel=1e-12)
 
 
 def test_summaries_are_json_with_units(results):
