@@ -80,19 +80,28 @@ class FastFunction:
         if len(args) != len(self._in_shapes):
             raise TypeError(f"{self.function.name()} takes {len(self._in_shapes)} inputs, "
                             f"got {len(args)}")
-        buffer, trigger, ins, outs = self._buffers()
-        for i, (dst, value, (rows, cols)) in enumerate(zip(ins, args, self._in_shapes,
-                                                           strict=True)):
+        try:
+            buffer, trigger, ins, outs = self._local.slot
+        except AttributeError:
+            buffer, trigger, ins, outs = self._buffers()
+        for i, value in enumerate(args):
+            dst = ins[i]
+            if isinstance(value, float | int):  # a scalar (np.float64 is a float): the fast path
+                dst.fill(value)
+                continue
             a = np.asarray(value, dtype=float)
             if a.size == dst.size:
                 dst[:] = a.ravel(order="F") if a.ndim > 1 else a
             elif a.size == 1:
                 dst[:] = a.reshape(())
-            elif cols > 1 and a.size == rows:
-                dst.reshape(cols, rows)[:] = a.reshape(rows)
             else:
-                raise ValueError(f"{self.function.name()}: input {self.function.name_in(i)!r} "
-                                 f"is {rows}x{cols}, got an array of shape {a.shape}")
+                rows, cols = self._in_shapes[i]
+                if cols > 1 and a.size == rows:
+                    dst.reshape(cols, rows)[:] = a.reshape(rows)
+                else:
+                    raise ValueError(f"{self.function.name()}: input "
+                                     f"{self.function.name_in(i)!r} is {rows}x{cols}, got an "
+                                     f"array of shape {a.shape}")
         trigger()
         if buffer.ret():
             raise RuntimeError(f"{self.function.name()}: the compiled evaluation failed "
