@@ -193,7 +193,11 @@ def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
     in mu, so it resolves the slow ones whatever the stiffest part of the model, which is
     what a stability verdict needs.  Each root is taken from the form whose bound is the
     smaller there.  Without rigid-body modes both are computed; with them (K singular) only
-    the direct form, less its 2 n_rigid smallest roots.
+    the direct form, less its 2 n_rigid smallest roots.  The general direct form's bound is
+    one number known from the norm of its matrix, so when every root of the inverse form
+    has the smaller bound (the usual case: its bound grows as |lambda|^2 from ~ eps
+    |lambda_min|, the direct one is ~ eps |lambda_max|^2) the direct form would give no root
+    to the merge and is not decomposed at all: the same roots, one decomposition.
 
     ``need``: only the lowest ``need`` oscillatory roots need their vectors.  Those are the
     slow roots, taken from the inverse form, so the general direct form is then solved for
@@ -201,19 +205,38 @@ def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
     come from it after all.
     """
     symmetric = not np.any(Dr) and np.allclose(Kr, Kr.T, rtol=0, atol=1e-14 * np.abs(Kr).max())
-    if need is not None and n_rigid == 0 and not symmetric:
-        roots = _merge(_direct(Mr, Dr, Kr, vectors=False), _inverse(Mr, Dr, Kr))
-        _, vec = _oscillatory(roots[0], roots[1])
-        if np.all(np.isfinite(vec[:, :need])):
-            return roots
-    direct = _direct_symmetric(Mr, Kr) if symmetric else _direct(Mr, Dr, Kr)
+    if symmetric:
+        direct = _direct_symmetric(Mr, Kr)
+        inverse = None if n_rigid else _inverse_symmetric(Mr, Kr) or _inverse(Mr, Dr, Kr)
+    else:
+        first = _first_order(Mr, Dr, Kr)
+        inverse = None if n_rigid else _inverse(Mr, Dr, Kr)
+        if inverse is not None and (first is None or _inverse_everywhere(inverse, *first)):
+            # the direct form would contribute no root to the merge: skip its decomposition
+            return _merge(None, inverse) if first is None else _sorted(inverse)
+        if need is not None and first is not None and inverse is not None:
+            roots = _merge(_direct(Mr, Dr, Kr, vectors=False, first=first), inverse)
+            _, vec = _oscillatory(roots[0], roots[1])
+            if np.all(np.isfinite(vec[:, :need])):
+                return roots
+        direct = _direct(Mr, Dr, Kr, first=first) if first is not None else None
     if direct is not None and n_rigid:
         keep = np.argsort(np.abs(direct[0]), kind="stable")[2 * n_rigid :]
         direct = (direct[0][keep], direct[1][:, keep], direct[2][keep])
-    inverse = None
-    if n_rigid == 0:
-        inverse = (_inverse_symmetric(Mr, Kr) if symmetric else None) or _inverse(Mr, Dr, Kr)
     return _merge(direct, inverse)
+
+
+def _inverse_everywhere(inverse: _Roots, A: np.ndarray, bound: float) -> bool:
+    """True when :func:`_merge` would take every root from the inverse form: all 2n roots
+    are there and each one's bound is below the direct form's (one number, ``bound``, known
+    from the norm of A before any decomposition)."""
+    return bool(inverse[0].size == A.shape[0] and np.all(inverse[2] < bound))
+
+
+def _sorted(roots: _Roots) -> _Roots:
+    """The roots in the order :func:`_merge` gives the inverse form's (ascending |lambda|)."""
+    order = np.argsort(np.abs(roots[0]), kind="stable")
+    return roots[0][order], roots[1][:, order], roots[2][order]
 
 
 def _merge(direct: _Roots | None, inverse: _Roots | None) -> _Roots:
@@ -268,8 +291,10 @@ def _inverse_symmetric(Mr: np.ndarray, Kr: np.ndarray) -> _Roots | None:
     return _pairs(w2, phi[:, ok], e * w2**2)
 
 
-def _direct(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True
-            ) -> _Roots | None:
+def _first_order(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray
+                 ) -> tuple[np.ndarray, float] | None:
+    """The direct first-order matrix A = [[0, I], [-M^-1 K, -M^-1 D]] and the round-off
+    bound of its eigenvalues (absolute, 1/s), or None when M is singular."""
     n = Mr.shape[0]
     try:
         lu = sla.lu_factor(Mr, check_finite=True)
@@ -279,7 +304,17 @@ def _direct(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True
     except (np.linalg.LinAlgError, ValueError):
         return None
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_D]])
-    bound = _ROUNDOFF * float(np.abs(A).sum(axis=0).max())
+    return A, _ROUNDOFF * float(np.abs(A).sum(axis=0).max())
+
+
+def _direct(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True,
+            first: tuple[np.ndarray, float] | None = None) -> _Roots | None:
+    """The roots of the direct form (``first``: its matrix and bound when already built)."""
+    n = Mr.shape[0]
+    first = first or _first_order(Mr, Dr, Kr)
+    if first is None:
+        return None
+    A, bound = first
     if not vectors:  # eigenvalues alone: a fraction of the cost
         lam = sla.eigvals(A)
         return lam, np.full((n, lam.size), np.nan, dtype=complex), np.full(lam.size, bound)
