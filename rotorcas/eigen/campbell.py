@@ -15,7 +15,8 @@ from .._validate import finite, nonnegative
 from ..errors import ModelError
 from ..model.rotor import Rotor
 from ..results import Result
-from .modes import STABILITY_TOL, Modes, lowest_modes, modal
+from .modes import SPARSE_FROM, STABILITY_TOL, Modes, _modal_vectors, linear_system, lowest_modes
+from .refine import bandwidth, refine_root
 
 __all__ = ["Campbell", "CriticalSpeed", "InstabilityOnset", "campbell"]
 
@@ -124,11 +125,21 @@ def campbell(
     for s in speeds:
         nonnegative("campbell speed", s)
     order = finite("order", order)
+    return _campbell(rotor, speeds, n_modes, order, refine=True)
+
+
+def _campbell(rotor: Rotor, speeds: np.ndarray, n_modes: int, order: float,
+              refine: bool, stats: dict[str, int] | None = None) -> Campbell:
+    """:func:`campbell` on validated speeds (rad/s).  ``refine=False``: locate the crossings
+    between grid speeds with a full decomposition at every speed the root finder visits
+    (the reference the root refinement by inverse iteration is tested against).  ``stats``
+    receives how many roots between grid speeds were found by inverse iteration
+    ("iterated") and how many by the full decomposition after all ("fallbacks")."""
     pool = 2 * n_modes + 4
-    freqs, zetas, ratios, logdec, stable = [], [], [], [], []
+    freqs, zetas, ratios, logdec, stable, lams, vecs = [], [], [], [], [], [], []
     prev = None
     for s in speeds:
-        m = modal(rotor, s, n_modes=pool)
+        m, vec = _modal_vectors(rotor, s, None, pool, SPARSE_FROM)
         if prev is None:
             idx = np.arange(min(n_modes, m.frequencies.size))
         else:
@@ -142,50 +153,123 @@ def campbell(
         ratios.append(m.whirl_ratio[idx])
         logdec.append(m.log_decrements[idx])
         stable.append(m.stable)
+        lams.append((m.eigenvalues[idx], m.eigenvalues))
+        vecs.append(vec[:, idx])
     F = np.array(freqs)
     Zt = np.array(zetas)
     R = np.array(ratios)
     whirl = np.where(R >= 0, "forward", "backward")
-    branch = _BranchPicker(rotor, speeds, F, whirl, pool)
+    branch = _BranchPicker(rotor, speeds, F, whirl, pool, lams if refine else None, vecs)
     crit = _critical_speeds(branch, order)
     onset = _onsets(branch, Zt)
+    if stats is not None:
+        stats.update(iterated=branch.iterated, fallbacks=branch.fallbacks)
     return Campbell(speeds, F, Zt, whirl, R, tuple(crit), np.array(logdec), tuple(onset),
                     tuple(stable))
 
 
+def _damping(lam: complex) -> float:
+    return float(-lam.real / abs(lam))
+
+
+def _log_decrement(lam: complex) -> float:
+    return float(-2 * np.pi * lam.real / lam.imag)
+
+
 class _BranchPicker:
-    """The mode of branch j at any speed between two grid points: the mode of the same whirl
-    whose frequency is closest to the branch's linear interpolation."""
+    """The root of branch j at any speed between two grid points.
+
+    Found by inverse iteration on the quadratic eigenproblem at that speed, from the linear
+    interpolation of the branch's root between the grid points and its vector at the nearer
+    one; accepted when it converges near that estimate (closer than half the distance to any
+    other root of the pool at either grid point) with the branch's whirl sense.  Otherwise,
+    or with ``lams`` None, as before: the full lowest modes at that speed, and of those of
+    the branch's whirl the one whose frequency is closest to the interpolated frequency."""
 
     def __init__(self, rotor: Rotor, speeds: np.ndarray, F: np.ndarray, whirl: np.ndarray,
-                 pool: int) -> None:
+                 pool: int, lams: list[tuple[np.ndarray, np.ndarray]] | None,
+                 vecs: list[np.ndarray]) -> None:
         self.rotor, self.speeds, self.F, self.whirl, self.pool = rotor, speeds, F, whirl, pool
+        self.lams, self.vecs = lams, vecs
         self._cache: dict[float, Modes] = {}
+        self._roots: dict[tuple[float, int], complex] = {}
+        self._band: int | None = None
+        self.iterated = self.fallbacks = 0  # roots by inverse iteration, and not accepted
 
     def modes(self, s: float) -> Modes:
         if s not in self._cache:  # frequencies and damping only: no stability verdict
             self._cache[s] = lowest_modes(self.rotor, s, self.pool)
         return self._cache[s]
 
-    def pick(self, i: int, j: int, s: float, i2: int | None = None) -> tuple[Modes, int]:
+    def root(self, i: int, j: int, s: float, i2: int | None = None) -> complex:
+        """The root of branch j at speed s between grid points i and i2 (default i + 1)."""
+        key = (float(s), j)
+        if key not in self._roots:
+            b = i + 1 if i2 is None else i2
+            lam = None if self.lams is None else self._iterate(self.lams, i, j, s, b)
+            self.iterated += lam is not None
+            if lam is None:
+                self.fallbacks += self.lams is not None
+                m, k = self._closest(i, j, s, b)
+                lam = complex(m.eigenvalues[k])
+            self._roots[key] = lam
+        return self._roots[key]
+
+    def _iterate(self, lams: list[tuple[np.ndarray, np.ndarray]], i: int, j: int, s: float,
+                 b: int) -> complex | None:
+        (li, pool_i), (lb, pool_b) = lams[i], lams[b]
+        t = (s - self.speeds[i]) / (self.speeds[b] - self.speeds[i])
+        guess = li[j] + (lb[j] - li[j]) * t
+        start = self.vecs[i if t <= 0.5 else b][:, j]
+        _, M, D, K, T = linear_system(self.rotor, s, _equilibrium(self.rotor, s))
+        if self._band is None:
+            self._band = bandwidth(M, D, K)
+        found = refine_root(M, D, K, guess, start, self._band)
+        if found is None:
+            return None
+        lam, v = found
+        gap = min(_gap(pool_i, li[j]), _gap(pool_b, lb[j]))
+        if not abs(lam - guess) < 0.5 * gap or lam.imag <= 0:
+            return None
+        shape = np.asarray(T @ v)
+        Y, Z = shape[0::4], shape[1::4]
+        forward = bool(np.sum(2 * np.imag(Y * np.conj(Z))) >= 0)
+        if forward != (str(self.whirl[i, j]) == "forward"):
+            return None
+        return lam
+
+    def _closest(self, i: int, j: int, s: float, b: int) -> tuple[Modes, int]:
         m = self.modes(s)
         sp, F = self.speeds, self.F
-        b = i + 1 if i2 is None else i2
         guess = F[i, j] + (F[b, j] - F[i, j]) * (s - sp[i]) / (sp[b] - sp[i])
         sense = str(self.whirl[i, j])
         cand = [k for k, w in enumerate(m.whirl) if w == sense] or list(range(len(m.whirl)))
         return m, min(cand, key=lambda k: abs(m.frequencies[k] - guess))
 
-    def refine(self, i: int, j: int, value: Callable[[Modes, int, float], float],
+    def refine(self, i: int, j: int, value: Callable[[complex, float], float],
                i2: int | None = None) -> float:
         """The root of ``value`` on branch j between grid points i and i2 (default i + 1)."""
         b = i + 1 if i2 is None else i2
 
         def f(s: float) -> float:
-            m, k = self.pick(i, j, s, b)
-            return value(m, k, s)
+            return value(self.root(i, j, s, b), s)
 
         return float(brentq(f, self.speeds[i], self.speeds[b], xtol=1e-12, rtol=1e-13))
+
+
+def _gap(pool: np.ndarray, lam: complex) -> float:
+    """Distance from ``lam`` to the nearest other root of the pool (inf if none)."""
+    d = np.abs(pool - lam)
+    d = d[d > 0]
+    return float(d.min()) if d.size else np.inf
+
+
+def _equilibrium(rotor: Rotor, speed: float) -> Any:
+    if not rotor.model.bearings:
+        return None
+    from ..equilibrium import static
+
+    return static(rotor, speed=speed)
 
 
 def _crossings(g: np.ndarray) -> np.ndarray:
@@ -198,10 +282,10 @@ def _critical_speeds(branch: _BranchPicker, order: float) -> list[CriticalSpeed]
     g = F - order * sp[:, None]
     for j in range(F.shape[1]):
         for i in _crossings(g[:, j]):
-            s = branch.refine(i, j, lambda m, k, s: float(m.frequencies[k] - order * s))
-            m, k = branch.pick(i, j, s)
+            s = branch.refine(i, j, lambda lam, s: float(lam.imag - order * s))
+            lam = branch.root(i, j, s)
             out.append(CriticalSpeed(s, j, str(branch.whirl[i, j]), order, order * s,
-                                     float(m.log_decrements[k])))
+                                     _log_decrement(lam)))
     return sorted(out, key=lambda c: c.speed)
 
 
@@ -216,9 +300,8 @@ def _onsets(branch: _BranchPicker, zeta: np.ndarray) -> list[InstabilityOnset]:
         for a, b in itertools.pairwise(nz):
             if sign[a] == sign[b]:
                 continue
-            s = branch.refine(int(a), j, lambda m, k, s: float(m.damping_ratios[k]),
-                              int(b))
-            m, k = branch.pick(int(a), j, s, int(b))
-            out.append(InstabilityOnset(s, j, str(branch.whirl[a, j]), float(m.frequencies[k]),
+            s = branch.refine(int(a), j, lambda lam, s: _damping(lam), int(b))
+            lam = branch.root(int(a), j, s, int(b))
+            out.append(InstabilityOnset(s, j, str(branch.whirl[a, j]), float(lam.imag),
                                         gains=bool(sign[a] < 0)))
     return sorted(out, key=lambda c: c.speed)

@@ -362,8 +362,10 @@ def _solve_sparse(
     A = sp.bmat([[None, I], [sp.csc_matrix(-Kr), sp.csc_matrix(-Dr)]], format="csc")
     B = sp.bmat([[I, None], [None, sp.csc_matrix(Mr)]], format="csc")
     k = min(2 * n_modes + 8, 2 * n - 2)
+    # a fixed start (ARPACK's own is random): the same modes, to the bit, on every call
+    v0 = np.random.default_rng(0).standard_normal(2 * n)
     try:
-        lam, vec = spla.eigs(A, k=k, M=B, sigma=0.0, which="LM", tol=1e-12)
+        lam, vec = spla.eigs(A, k=k, M=B, sigma=0.0, which="LM", tol=1e-12, v0=v0)
     except (RuntimeError, spla.ArpackError):
         return None
     lam, vec = _oscillatory(lam, vec[:n])
@@ -445,8 +447,7 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
         equilibrium = static(rotor, speed=speed)
     model, Mr, Dr, Kr, T = linear_system(rotor, speed, equilibrium)
     inverse = None
-    if Mr.shape[0] < SPARSE_FROM and rigid_body_count(
-            model, _support_stiffness(model, equilibrium)) == 0:
+    if Mr.shape[0] < SPARSE_FROM and _rigid_body_count(model, equilibrium) == 0:
         inverse = _inverse(Mr, Dr, Kr)
     if inverse is None:
         return _modal(rotor, speed, equilibrium, n_modes, SPARSE_FROM)
@@ -457,6 +458,12 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
 
 def _modal(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
            sparse_from: int) -> Modes:
+    return _modal_vectors(rotor, speed, equilibrium, n_modes, sparse_from)[0]
+
+
+def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
+                   sparse_from: int) -> tuple[Modes, np.ndarray]:
+    """:func:`modal`'s modes and their vectors in the reduced coordinates (columns)."""
     model = rotor.model if isinstance(rotor, Rotor) else rotor
     if model.bearings and equilibrium is None:
         if not isinstance(rotor, Rotor):
@@ -465,7 +472,7 @@ def _modal(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
 
         equilibrium = static(rotor, speed=speed)
     model, Mr, Dr, Kr, T = linear_system(rotor, speed, equilibrium)
-    n_rigid = rigid_body_count(model, _support_stiffness(model, equilibrium))
+    n_rigid = _rigid_body_count(model, equilibrium)
     found = None
     n = Mr.shape[0]
     if n_modes is not None and n >= sparse_from and 4 * n_modes < n and n_rigid == 0:
@@ -480,7 +487,18 @@ def _modal(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
     if n_modes is not None:
         lam, vec = lam[:n_modes], vec[:, :n_modes]
     shapes = np.asarray(T @ vec).T
-    return _modes(model, speed, lam, shapes, everything, n_rigid, bounds)
+    return _modes(model, speed, lam, shapes, everything, n_rigid, bounds), vec
+
+
+def _rigid_body_count(model: Model, equilibrium: Any) -> int:
+    """:func:`rigid_body_count` of the model with its films at ``equilibrium``; without
+    films it depends on the model alone and is counted once per model."""
+    if model.bearings and equilibrium is not None:
+        return rigid_body_count(model, _support_stiffness(model, equilibrium))
+    from .._cache import cached_for
+
+    return int(cached_for(model, "rigid_body_count", lambda: rigid_body_count(
+        model, _support_stiffness(model, None))))
 
 
 def _modes(model: Model, speed: float, lam: np.ndarray, shapes: np.ndarray,

@@ -1,0 +1,122 @@
+"""One root of the quadratic eigenproblem refined from a nearby estimate, without a full
+decomposition: nonlinear inverse iteration on ``P(lambda) = lambda^2 M + lambda D + K``.
+
+Each step factorises the n x n matrix P at the current estimate (banded when the reduced
+matrices are, as a shaft line's finite elements make them), so following one tracked branch
+between Campbell grid speeds costs a few small factorisations instead of the eigen
+decomposition of the 2n x 2n first-order matrix at every speed a root finder visits.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+
+__all__ = ["bandwidth", "refine_root"]
+
+#: Newton steps at most; from a Campbell interpolation the iteration converges in 3 to 5
+_MAXIT = 30
+#: converged outright when Newton's step is below this many |lambda| (a few ulps)
+_CONVERGED = 1e-15
+#: below this many |lambda| the steps are at the model's round-off floor: they are then
+#: watched for _WATCH more steps, and accepted only if the iterates stay in a small region
+#: (noise about the root: the steps' sum, the distance travelled, stays within a few
+#: steps) rather than creep one way.  A stiff part's large entries make them creep (the
+#: root is not resolved: ~1e-11 per step the same way, 1e-6 off in all): such a root is
+#: left to the full decomposition.
+_FLOOR = 1e-10
+_WATCH = 5
+
+
+def bandwidth(*mats: np.ndarray) -> int:
+    """The largest |i - j| over the nonzeros of the matrices (their common band)."""
+    pattern = np.zeros(mats[0].shape, dtype=bool)
+    for a in mats:
+        pattern |= a != 0
+    i, j = np.nonzero(pattern)
+    return int(np.abs(i - j).max()) if i.size else 0
+
+
+@functools.lru_cache(maxsize=16)
+def _band_entries(n: int, band: int) -> tuple[np.ndarray, np.ndarray]:
+    i, j = np.nonzero(np.abs(np.subtract.outer(np.arange(n), np.arange(n))) <= band)
+    for a in (i, j):
+        a.flags.writeable = False
+    return i, j
+
+
+def _solver(M: np.ndarray, D: np.ndarray, K: np.ndarray, band: int | None
+            ) -> Callable[[complex, np.ndarray], np.ndarray]:
+    """``solve(lam, rhs)`` = P(lam)^-1 rhs, by a banded LU when the band is narrow."""
+    n = M.shape[0]
+    if band is None or 4 * band + 2 >= n:
+        def dense(lam: complex, rhs: np.ndarray) -> np.ndarray:
+            P = (lam * lam) * M + lam * D + K
+            return sla.lu_solve(sla.lu_factor(P, check_finite=False), rhs, check_finite=False)
+
+        return dense
+    rows, cols = _band_entries(n, band)
+    slot = (band + rows - cols, cols)  # LAPACK's band storage: ab[band + i - j, j] = P[i, j]
+    m, d, k = M[rows, cols], D[rows, cols], K[rows, cols]
+
+    def banded(lam: complex, rhs: np.ndarray) -> np.ndarray:
+        ab = np.zeros((2 * band + 1, n), dtype=complex)
+        ab[slot] = (lam * lam) * m + lam * d + k
+        return sla.solve_banded((band, band), ab, rhs, check_finite=False)
+
+    return banded
+
+
+def refine_root(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: complex, v: np.ndarray,
+                band: int | None = None) -> tuple[complex, np.ndarray] | None:
+    """The root of ``det(lambda^2 M + lambda D + K) = 0`` that nonlinear inverse iteration
+    reaches from the estimate ``(lam, v)``, with its (unit) vector; None if it does not
+    converge or the vector does not settle (the caller then decomposes in full).
+
+    Each step solves ``P(lam) x = P'(lam) v`` and moves ``lam`` by ``-1 / (v^H x)`` (Newton's
+    step on ``v^H P(lam)^-1 P'(lam) v``, quadratically convergent at a simple root).  The
+    converged root has a residual ``P(lam) v`` at the round-off of the matrices, the same
+    backward accuracy as a root of the inverse first-order form.  Once the steps reach the
+    round-off floor (below 1e-10 |lambda|) they must scatter about the root for 5 more steps
+    (the root is then their mean) rather than creep one way, as they do where the floor is
+    too high to resolve the root: then None, not a root of unknown accuracy.
+
+    ``band``: the common bandwidth of M, D, K (:func:`bandwidth`), for banded factorisations.
+    """
+    solve = _solver(M, D, K, band)
+    # P'(lam) v = 2 lam M v + D v through sparse products: a dense real matrix times a
+    # complex vector would be cast to complex at every step
+    Ms, Ds = sp.csr_matrix(M), sp.csr_matrix(D)
+    v = np.asarray(v, dtype=complex)
+    v = v / np.linalg.norm(v)
+    lam = complex(lam)
+    steps: list[complex] = []
+    iterates: list[complex] = []
+    for _ in range(_MAXIT):
+        rhs = (2.0 * lam) * (Ms @ v) + Ds @ v
+        try:
+            x = solve(lam, rhs)
+        except (np.linalg.LinAlgError, ValueError):
+            return None  # P(lam) exactly singular: a guess on a root is left to the caller
+        den = np.vdot(v, x)
+        if not np.isfinite(den) or den == 0:
+            return None
+        step = 1.0 / den
+        lam -= step
+        v = x / np.linalg.norm(x)
+        if abs(step) <= _CONVERGED * abs(lam):
+            return lam, v
+        if abs(step) > _FLOOR * abs(lam):
+            steps, iterates = [], []
+            continue
+        steps.append(step)
+        iterates.append(lam)
+        if len(steps) == _WATCH:
+            if abs(sum(steps)) > 3.0 * max(abs(d) for d in steps):
+                return None  # creeping one way: not resolved
+            return complex(np.mean(iterates)), v
+    return None
