@@ -193,6 +193,7 @@ class _BranchPicker:
         self.lams, self.vecs = lams, vecs
         self._cache: dict[float, Modes] = {}
         self._roots: dict[tuple[float, int], complex] = {}
+        self._known: dict[tuple[int, int, int], list[tuple[float, complex, np.ndarray]]] = {}
         self._band: int | None = None
         self.iterated = self.fallbacks = 0  # roots by inverse iteration, and not accepted
 
@@ -206,36 +207,57 @@ class _BranchPicker:
         key = (float(s), j)
         if key not in self._roots:
             b = i + 1 if i2 is None else i2
-            lam = None if self.lams is None else self._iterate(self.lams, i, j, s, b)
-            self.iterated += lam is not None
+            lam = None
+            if self.lams is not None:
+                lam = self._grid_root(self.lams, i, j, s, b)
+                if lam is None:
+                    lam = self._iterate(self.lams, i, j, s, b)
+                    self.iterated += lam is not None
+                    self.fallbacks += lam is None
             if lam is None:
-                self.fallbacks += self.lams is not None
                 m, k = self._closest(i, j, s, b)
                 lam = complex(m.eigenvalues[k])
             self._roots[key] = lam
         return self._roots[key]
 
+    def _grid_root(self, lams: list[tuple[np.ndarray, np.ndarray]], i: int, j: int,
+                   s: float, b: int) -> complex | None:
+        """At a grid speed the grid's own root (of the full decomposition there)."""
+        for g in (i, b):
+            if s == self.speeds[g]:
+                return complex(lams[g][0][j])
+        return None
+
     def _iterate(self, lams: list[tuple[np.ndarray, np.ndarray]], i: int, j: int, s: float,
                  b: int) -> complex | None:
         (li, pool_i), (lb, pool_b) = lams[i], lams[b]
-        t = (s - self.speeds[i]) / (self.speeds[b] - self.speeds[i])
-        guess = li[j] + (lb[j] - li[j]) * t
-        start = self.vecs[i if t <= 0.5 else b][:, j]
+        sp = self.speeds
+        t = (s - sp[i]) / (sp[b] - sp[i])
+        line = li[j] + (lb[j] - li[j]) * t
+        # start from the two roots of the branch already known nearest s (the grid's, then
+        # those Brent's method has visited, ever closer to s): a better start, fewer steps
+        known = self._known.setdefault((i, j, b), [(sp[i], li[j], self.vecs[i][:, j]),
+                                                   (sp[b], lb[j], self.vecs[b][:, j])])
+        (s0, l0, v0), (s1, l1, _) = sorted(known, key=lambda p: abs(p[0] - s))[:2]
+        guess = l0 + (l1 - l0) * (s - s0) / (s1 - s0)
         _, M, D, K, T = linear_system(self.rotor, s, _equilibrium(self.rotor, s))
         if self._band is None:
             self._band = bandwidth(M, D, K)
-        found = refine_root(M, D, K, guess, start, self._band)
+        found = refine_root(M, D, K, guess, v0, self._band)
         if found is None:
             return None
         lam, v = found
+        # the branch's root: near the line between its grid roots, well inside the gap to
+        # every other root there, with its whirl sense
         gap = min(_gap(pool_i, li[j]), _gap(pool_b, lb[j]))
-        if not abs(lam - guess) < 0.5 * gap or lam.imag <= 0:
+        if not abs(lam - line) < 0.5 * gap or lam.imag <= 0:
             return None
         shape = np.asarray(T @ v)
         Y, Z = shape[0::4], shape[1::4]
         forward = bool(np.sum(2 * np.imag(Y * np.conj(Z))) >= 0)
         if forward != (str(self.whirl[i, j]) == "forward"):
             return None
+        known.append((s, lam, v))
         return lam
 
     def _closest(self, i: int, j: int, s: float, b: int) -> tuple[Modes, int]:

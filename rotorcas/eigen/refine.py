@@ -14,7 +14,6 @@ from collections.abc import Callable
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
 
 __all__ = ["bandwidth", "refine_root"]
 
@@ -30,6 +29,8 @@ _CONVERGED = 1e-15
 #: left to the full decomposition.
 _FLOOR = 1e-10
 _WATCH = 5
+#: ... unless they travel less than this many |lambda| in all (settled at the root)
+_SETTLED = 1e-12
 
 
 def bandwidth(*mats: np.ndarray) -> int:
@@ -51,22 +52,28 @@ def _band_entries(n: int, band: int) -> tuple[np.ndarray, np.ndarray]:
 
 def _solver(M: np.ndarray, D: np.ndarray, K: np.ndarray, band: int | None
             ) -> Callable[[complex, np.ndarray], np.ndarray]:
-    """``solve(lam, rhs)`` = P(lam)^-1 rhs, by a banded LU when the band is narrow."""
+    """``solve(lam, rhs)`` = P(lam)^-1 rhs, by a banded LU when the band is narrow (LAPACK's
+    gesv / gbsv called directly: on these small systems the wrappers' checks cost more than
+    the factorisation)."""
     n = M.shape[0]
     if band is None or 4 * band + 2 >= n:
         def dense(lam: complex, rhs: np.ndarray) -> np.ndarray:
-            P = (lam * lam) * M + lam * D + K
-            return sla.lu_solve(sla.lu_factor(P, check_finite=False), rhs, check_finite=False)
+            return np.linalg.solve((lam * lam) * M + lam * D + K, rhs)
 
         return dense
+    gbsv = sla.get_lapack_funcs("gbsv", dtype=complex)
     rows, cols = _band_entries(n, band)
-    slot = (band + rows - cols, cols)  # LAPACK's band storage: ab[band + i - j, j] = P[i, j]
+    # gbsv's band storage, with band rows above for the fill-in: ab[2 band + i - j, j]
+    slot = (2 * band + rows - cols, cols)
     m, d, k = M[rows, cols], D[rows, cols], K[rows, cols]
 
     def banded(lam: complex, rhs: np.ndarray) -> np.ndarray:
-        ab = np.zeros((2 * band + 1, n), dtype=complex)
+        ab = np.zeros((3 * band + 1, n), dtype=complex)
         ab[slot] = (lam * lam) * m + lam * d + k
-        return sla.solve_banded((band, band), ab, rhs, check_finite=False)
+        _, _, x, info = gbsv(band, band, ab, rhs, overwrite_ab=True, overwrite_b=False)
+        if info != 0:
+            raise np.linalg.LinAlgError("P(lambda) is singular")
+        return np.asarray(x)
 
     return banded
 
@@ -81,23 +88,23 @@ def refine_root(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: complex, v: np
     step on ``v^H P(lam)^-1 P'(lam) v``, quadratically convergent at a simple root).  The
     converged root has a residual ``P(lam) v`` at the round-off of the matrices, the same
     backward accuracy as a root of the inverse first-order form.  Once the steps reach the
-    round-off floor (below 1e-10 |lambda|) they must scatter about the root for 5 more steps
-    (the root is then their mean) rather than creep one way, as they do where the floor is
-    too high to resolve the root: then None, not a root of unknown accuracy.
+    round-off floor (below 1e-10 |lambda|) they are watched for 5 more steps (the root is
+    then the mean of those iterates): they must scatter about the root (travel no more than
+    3 steps in all) or travel less than 1e-12 |lambda|, not creep one way as they do where
+    the floor is too high to resolve the root: then None, not a root of unknown accuracy.
 
     ``band``: the common bandwidth of M, D, K (:func:`bandwidth`), for banded factorisations.
     """
     solve = _solver(M, D, K, band)
-    # P'(lam) v = 2 lam M v + D v through sparse products: a dense real matrix times a
-    # complex vector would be cast to complex at every step
-    Ms, Ds = sp.csr_matrix(M), sp.csr_matrix(D)
     v = np.asarray(v, dtype=complex)
     v = v / np.linalg.norm(v)
     lam = complex(lam)
     steps: list[complex] = []
     iterates: list[complex] = []
     for _ in range(_MAXIT):
-        rhs = (2.0 * lam) * (Ms @ v) + Ds @ v
+        # P'(lam) v by real products: a real matrix times a complex vector is cast whole
+        Mv = M @ v.real + 1j * (M @ v.imag)
+        rhs = (2.0 * lam) * Mv + (D @ v.real + 1j * (D @ v.imag))
         try:
             x = solve(lam, rhs)
         except (np.linalg.LinAlgError, ValueError):
@@ -116,7 +123,8 @@ def refine_root(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: complex, v: np
         steps.append(step)
         iterates.append(lam)
         if len(steps) == _WATCH:
-            if abs(sum(steps)) > 3.0 * max(abs(d) for d in steps):
+            travel = abs(sum(steps))
+            if travel > 3.0 * max(abs(d) for d in steps) and travel > _SETTLED * abs(lam):
                 return None  # creeping one way: not resolved
             return complex(np.mean(iterates)), v
     return None
