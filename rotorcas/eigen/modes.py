@@ -13,15 +13,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from .._validate import nonnegative
 from ..errors import ModelError
 from ..model.assembly import Model
 from ..model.rotor import Rotor
 from ..results import Result
+from .roots import _inverse, _oscillatory, _solve_all, _solve_sparse
 
 __all__ = ["STABILITY_TOL", "Modes", "linear_system", "lowest_modes", "modal",
            "rigid_body_count"]
@@ -29,8 +28,6 @@ __all__ = ["STABILITY_TOL", "Modes", "linear_system", "lowest_modes", "modal",
 #: A root grows (unstable) when Re(lambda) > STABILITY_TOL |lambda|, i.e. its damping ratio
 #: is below -STABILITY_TOL: relative to the root itself, never to the stiffest mode.
 STABILITY_TOL = 1e-9
-#: Multiple of the machine epsilon in the round-off bounds of the eigenvalues.
-_ROUNDOFF = 100 * np.finfo(float).eps
 
 
 def linear_system(
@@ -177,201 +174,6 @@ def _rank_deficiency(model: Model, K_support: sp.spmatrix) -> int:
         return 0
     w = np.linalg.eigvalsh(0.5 * (Kr + Kr.T))
     return int(np.sum(np.abs(w) <= 1e-12 * np.abs(w).max()))
-
-
-_Roots = tuple[np.ndarray, np.ndarray, np.ndarray]
-
-
-def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
-               need: int | None = None) -> _Roots:
-    """Every root lambda of det(lambda^2 M + lambda D + K) = 0, its vector and a bound on its
-    round-off error (absolute, 1/s), less the 2 n_rigid roots of the rigid-body modes.
-
-    Two factorisations answer for two ends of the spectrum: the direct form (A, or K v =
-    w^2 M v) is accurate to ~ eps |lambda_max| in absolute terms, so it resolves the stiff
-    modes; the inverse form (mu = 1/lambda: A^-1, or M v = nu K v) to ~ eps / |lambda_min|
-    in mu, so it resolves the slow ones whatever the stiffest part of the model, which is
-    what a stability verdict needs.  Each root is taken from the form whose bound is the
-    smaller there.  Without rigid-body modes both are computed; with them (K singular) only
-    the direct form, less its 2 n_rigid smallest roots.  The general direct form's bound is
-    one number known from the norm of its matrix, so when every root of the inverse form
-    has the smaller bound (the usual case: its bound grows as |lambda|^2 from ~ eps
-    |lambda_min|, the direct one is ~ eps |lambda_max|^2) the direct form would give no root
-    to the merge and is not decomposed at all: the same roots, one decomposition.
-
-    ``need``: only the lowest ``need`` oscillatory roots need their vectors.  Those are the
-    slow roots, taken from the inverse form, so the general direct form is then solved for
-    its eigenvalues alone (NaN vectors), and again with vectors should one of those roots
-    come from it after all.
-    """
-    symmetric = not np.any(Dr) and np.allclose(Kr, Kr.T, rtol=0, atol=1e-14 * np.abs(Kr).max())
-    if symmetric:
-        direct = _direct_symmetric(Mr, Kr)
-        inverse = None if n_rigid else _inverse_symmetric(Mr, Kr) or _inverse(Mr, Dr, Kr)
-    else:
-        first = _first_order(Mr, Dr, Kr)
-        inverse = None if n_rigid else _inverse(Mr, Dr, Kr)
-        if inverse is not None and (first is None or _inverse_everywhere(inverse, *first)):
-            # the direct form would contribute no root to the merge: skip its decomposition
-            return _merge(None, inverse) if first is None else _sorted(inverse)
-        if need is not None and first is not None and inverse is not None:
-            roots = _merge(_direct(Mr, Dr, Kr, vectors=False, first=first), inverse)
-            _, vec = _oscillatory(roots[0], roots[1])
-            if np.all(np.isfinite(vec[:, :need])):
-                return roots
-        direct = _direct(Mr, Dr, Kr, first=first) if first is not None else None
-    if direct is not None and n_rigid:
-        keep = np.argsort(np.abs(direct[0]), kind="stable")[2 * n_rigid :]
-        direct = (direct[0][keep], direct[1][:, keep], direct[2][keep])
-    return _merge(direct, inverse)
-
-
-def _inverse_everywhere(inverse: _Roots, A: np.ndarray, bound: float) -> bool:
-    """True when :func:`_merge` would take every root from the inverse form: all 2n roots
-    are there and each one's bound is below the direct form's (one number, ``bound``, known
-    from the norm of A before any decomposition)."""
-    return bool(inverse[0].size == A.shape[0] and np.all(inverse[2] < bound))
-
-
-def _sorted(roots: _Roots) -> _Roots:
-    """The roots in the order :func:`_merge` gives the inverse form's (ascending |lambda|)."""
-    order = np.argsort(np.abs(roots[0]), kind="stable")
-    return roots[0][order], roots[1][:, order], roots[2][order]
-
-
-def _merge(direct: _Roots | None, inverse: _Roots | None) -> _Roots:
-    """Each root from the form whose bound is the smaller there (see :func:`_solve_all`)."""
-    if direct is None and inverse is None:
-        raise ModelError("the mass matrix is singular and the rotor has a rigid-body mode: "
-                         "every DOF needs mass or inertia, or the rotor supports")
-    if direct is None or inverse is None:
-        return direct or inverse  # type: ignore[return-value]
-    # the slow roots from the inverse form while its bound is the smaller, the rest from the
-    # direct form (by count, so that no root is lost or doubled at the switch)
-    lam_i, vec_i, b_i = inverse
-    lam_d, vec_d, b_d = direct
-    total = lam_d.size
-    take_i = np.flatnonzero(b_i < np.interp(np.abs(lam_i), np.sort(np.abs(lam_d)),
-                                            b_d[np.argsort(np.abs(lam_d))]))
-    take_i = take_i[np.argsort(np.abs(lam_i[take_i]), kind="stable")][:total]
-    rest = np.argsort(-np.abs(lam_d), kind="stable")[: total - take_i.size]
-    return (np.concatenate([lam_i[take_i], lam_d[rest]]),
-            np.concatenate([vec_i[:, take_i], vec_d[:, rest]], axis=1),
-            np.concatenate([b_i[take_i], b_d[rest]]))
-
-
-def _pairs(w2: np.ndarray, phi: np.ndarray, bound_w2: np.ndarray) -> _Roots:
-    """lambda = +-i sqrt(w2) (real +-sqrt(-w2) for w2 < 0) with the bound carried through the
-    square root: e / (2 sqrt|w2|), capped at sqrt(e) near zero."""
-    root = np.sqrt(w2.astype(complex))
-    lam = np.concatenate([1j * root, -1j * root])
-    b = bound_w2 / (np.sqrt(np.abs(w2)) + np.sqrt(bound_w2))
-    return lam, np.concatenate([phi, phi], axis=1).astype(complex), np.concatenate([b, b])
-
-
-def _direct_symmetric(Mr: np.ndarray, Kr: np.ndarray) -> _Roots | None:
-    try:
-        w2, phi = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
-    except np.linalg.LinAlgError:
-        return None
-    e = _ROUNDOFF * max(float(np.abs(w2).max()), 1e-300) if w2.size else 0.0
-    return _pairs(w2, phi, np.full(w2.size, e))
-
-
-def _inverse_symmetric(Mr: np.ndarray, Kr: np.ndarray) -> _Roots | None:
-    """M v = nu K v, symmetric-definite when K is positive definite (None otherwise: a
-    divergence, left to the general inverse form)."""
-    try:
-        nu, phi = sla.eigh(0.5 * (Mr + Mr.T), 0.5 * (Kr + Kr.T))
-    except np.linalg.LinAlgError:
-        return None
-    e = _ROUNDOFF * max(float(np.abs(nu).max()), 1e-300)
-    ok = nu > e  # nu = 0: a massless coordinate (w infinite)
-    w2 = 1.0 / nu[ok]
-    return _pairs(w2, phi[:, ok], e * w2**2)
-
-
-def _first_order(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray
-                 ) -> tuple[np.ndarray, float] | None:
-    """The direct first-order matrix A = [[0, I], [-M^-1 K, -M^-1 D]] and the round-off
-    bound of its eigenvalues (absolute, 1/s), or None when M is singular."""
-    n = Mr.shape[0]
-    try:
-        lu = sla.lu_factor(Mr, check_finite=True)
-        if not np.all(np.diag(lu[0]) != 0):
-            return None
-        Minv_K, Minv_D = sla.lu_solve(lu, Kr), sla.lu_solve(lu, Dr)
-    except (np.linalg.LinAlgError, ValueError):
-        return None
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_D]])
-    return A, _ROUNDOFF * float(np.abs(A).sum(axis=0).max())
-
-
-def _direct(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True,
-            first: tuple[np.ndarray, float] | None = None) -> _Roots | None:
-    """The roots of the direct form (``first``: its matrix and bound when already built)."""
-    n = Mr.shape[0]
-    first = first or _first_order(Mr, Dr, Kr)
-    if first is None:
-        return None
-    A, bound = first
-    if not vectors:  # eigenvalues alone: a fraction of the cost
-        lam = sla.eigvals(A)
-        return lam, np.full((n, lam.size), np.nan, dtype=complex), np.full(lam.size, bound)
-    lam, vec = sla.eig(A)
-    return lam, vec[:n], np.full(lam.size, bound)
-
-
-def _inverse(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray) -> _Roots | None:
-    """mu = 1/lambda, the eigenvalues of A^-1 = [[-K^-1 D, -K^-1 M], [I, 0]]; mu is accurate
-    to ~ eps ||A^-1|| and lambda to that times |lambda|^2."""
-    n = Mr.shape[0]
-    try:
-        lu = sla.lu_factor(Kr)
-    except (np.linalg.LinAlgError, ValueError):
-        return None
-    if not (np.all(np.isfinite(lu[0])) and np.all(np.diag(lu[0]) != 0)):
-        return None
-    Ainv = np.block([[-sla.lu_solve(lu, Dr), -sla.lu_solve(lu, Mr)],
-                     [np.eye(n), np.zeros((n, n))]])
-    mu, vec = sla.eig(Ainv)
-    ok = np.abs(mu) > 0  # mu = 0 only for a massless coordinate (lambda infinite)
-    lam = 1.0 / mu[ok]
-    e_mu = _ROUNDOFF * float(np.abs(Ainv).sum(axis=0).max())
-    return lam, vec[n:, ok], e_mu * np.abs(lam) ** 2
-
-
-def _oscillatory(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Keep one root of each oscillatory pair (Im > 0), dropping overdamped roots: real ones
-    and pairs that gyroscopic coupling splits by a tiny Im (Im < 1e-3 |lambda|).  The test is
-    relative to each root itself, so a slow whirl survives next to a stiff light part."""
-    keep = (lam.imag > 0) & (lam.imag > 1e-3 * np.abs(lam))
-    lam, vec = lam[keep], vec[:, keep]
-    order = np.argsort(lam.imag)
-    return lam[order], vec[:, order]
-
-
-def _solve_sparse(
-    Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_modes: int
-) -> tuple[np.ndarray, np.ndarray] | None:
-    """The lowest modes by shift-invert Arnoldi on the pencil (A, B) of the first-order form,
-    A = [[0, I], [-K, -D]], B = [[I, 0], [0, M]]; None if the pencil cannot be factorised at
-    the shift (a rigid-body mode: then the dense solver is used)."""
-    n = Mr.shape[0]
-    I = sp.identity(n, format="csc")
-    A = sp.bmat([[None, I], [sp.csc_matrix(-Kr), sp.csc_matrix(-Dr)]], format="csc")
-    B = sp.bmat([[I, None], [None, sp.csc_matrix(Mr)]], format="csc")
-    k = min(2 * n_modes + 8, 2 * n - 2)
-    # a fixed start (ARPACK's own is random): the same modes, to the bit, on every call
-    v0 = np.random.default_rng(0).standard_normal(2 * n)
-    try:
-        lam, vec = spla.eigs(A, k=k, M=B, sigma=0.0, which="LM", tol=1e-12, v0=v0)
-    except (RuntimeError, spla.ArpackError):
-        return None
-    lam, vec = _oscillatory(lam, vec[:n])
-    if lam.size < n_modes:
-        return None
-    return lam, vec
 
 
 def _support_stiffness(model: Model, equilibrium: Any) -> sp.csr_matrix:

@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["bandwidth", "refine_root"]
+__all__ = ["bandwidth", "refine_root", "root_vectors"]
 
 #: Newton steps at most; from a Campbell interpolation the iteration converges in 3 to 5
 _MAXIT = 30
@@ -128,3 +128,40 @@ def refine_root(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: complex, v: np
                 return None  # creeping one way: not resolved
             return complex(np.mean(iterates)), v
     return None
+
+
+def root_vectors(M: np.ndarray, D: np.ndarray, K: np.ndarray, roots: np.ndarray,
+                 others: np.ndarray) -> np.ndarray | None:
+    """The (unit) vectors of the given ``roots`` (accurate roots of the quadratic problem,
+    e.g. eigenvalues of a full decomposition computed without vectors) by two steps of
+    inverse iteration each, as columns; None when a root lies within 1e-4 |lambda| of
+    another root in ``others`` (a cluster, whose vectors inverse iteration cannot separate)
+    or a vector does not settle.
+
+    With the root accurate to ~1e-13 |lambda| and no other root within 1e-4 |lambda|, each
+    step leaves at most 1e-9 of any other vector: two leave the vector at round-off.
+    """
+    n = M.shape[0]
+    out = np.empty((n, roots.size), dtype=complex)
+    if roots.size == 0:
+        return out
+    solve = _solver(M, D, K, bandwidth(M, D, K))
+    start = np.asarray(np.random.default_rng(1).standard_normal(n), dtype=complex)
+    for c, lam in enumerate(roots):
+        d = np.abs(others - lam)
+        if np.any((d > 0) & (d < 1e-4 * abs(lam))):
+            return None
+        # P(lam) is singular to working precision at a root: shift off it by a few ulps so
+        # that the factorisation never meets an exact zero pivot
+        shift = lam * (1.0 + 8 * np.finfo(float).eps)
+        try:
+            x1 = solve(shift, start)
+            x1 /= np.linalg.norm(x1)
+            x2 = solve(shift, x1)
+            x2 /= np.linalg.norm(x2)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        if not (np.all(np.isfinite(x2)) and abs(np.vdot(x1, x2)) > 1.0 - 1e-10):
+            return None
+        out[:, c] = x2
+    return out

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas.eigen import modes as md
+from rotorcas.eigen import roots as rt
 from rotorcas.eigen.campbell import _campbell
+from rotorcas.eigen.modes import linear_system
 from rotorcas.eigen.refine import bandwidth, refine_root
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -77,10 +78,10 @@ def test_inverse_iteration_converges_to_the_inverse_form_roots(n_elements, speed
     """From the roots and vectors 20 rad/s away, every one of the 12 slowest roots of the
     benchmark rotor, against the full decomposition of the inverse first-order form."""
     rotor = rotorcas_rotor(spec(n_elements))
-    _, M, D, K, _ = md.linear_system(rotor, speed - 20.0)
-    lam0, v0 = md._oscillatory(*md._inverse(M, D, K)[:2])
-    _, M, D, K, _ = md.linear_system(rotor, speed)
-    lam, vec = md._oscillatory(*md._inverse(M, D, K)[:2])
+    _, M, D, K, _ = linear_system(rotor, speed - 20.0)
+    lam0, v0 = rt._oscillatory(*rt._inverse(M, D, K)[:2])
+    _, M, D, K, _ = linear_system(rotor, speed)
+    lam, vec = rt._oscillatory(*rt._inverse(M, D, K)[:2])
     band = bandwidth(M, D, K)
     assert band == 7  # the shaft line's elements: banded factorisations
     for k in range(12):
@@ -97,7 +98,7 @@ def test_inverse_iteration_refuses_the_unresolved_slow_whirl_beside_a_stiff_part
     off (as far off as the inverse form's own root is there, by an extended-precision
     residual)."""
     for q in (1e5, 3e4):
-        _, M, D, K, _ = md.linear_system(cross_coupled(q, True), 0.0)
-        lam, vec = md._oscillatory(*md._inverse(M, D, K)[:2])
+        _, M, D, K, _ = linear_system(cross_coupled(q, True), 0.0)
+        lam, vec = rt._oscillatory(*rt._inverse(M, D, K)[:2])
         for k in range(2):
             assert refine_root(M, D, K, lam[k] * (1 + 1e-6), vec[:, k]) is None

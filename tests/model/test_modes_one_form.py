@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas.eigen import modes as md
+from rotorcas.eigen import roots as rt
+from rotorcas.eigen.modes import STABILITY_TOL, linear_system
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -30,13 +31,54 @@ def _cases():
 @pytest.mark.parametrize("name, rotor, speed, skipped", list(_cases()),
                          ids=[c[0] for c in _cases()])
 def test_one_decomposition_gives_the_two_form_roots(name, rotor, speed, skipped):
-    _, M, D, K, _ = md.linear_system(rotor, speed)
-    inverse = md._inverse(M, D, K)
-    A, bound = md._first_order(M, D, K)
-    assert md._inverse_everywhere(inverse, A, bound) is skipped
-    # the two-form computations _solve_all did before (need: direct eigenvalues alone)
-    for need, vectors in ((None, True), (4, False)):
-        ref = md._merge(md._direct(M, D, K, vectors=vectors), md._inverse(M, D, K))
-        got = md._solve_all(M, D, K, 0, need)
+    _, M, D, K, _ = linear_system(rotor, speed)
+    inverse = rt._inverse(M, D, K)
+    A, bound = rt._first_order(M, D, K)
+    assert rt._inverse_everywhere(inverse, A, bound) is skipped
+    # the two-form computations _solve_all did before (need: direct eigenvalues alone);
+    # with ``need`` from VALUES_FROM DOFs see the next test
+    cases = [(None, True)] + [(4, False)] * (M.shape[0] < rt.VALUES_FROM or not skipped)
+    for need, vectors in cases:
+        ref = rt._merge(rt._direct(M, D, K, vectors=vectors), rt._inverse(M, D, K))
+        got = rt._solve_all(M, D, K, 0, need)
         for a, b in zip(got, ref, strict=True):
             np.testing.assert_array_equal(a, b)
+
+
+def _isotropic(n_elements):
+    """An isotropic damped rotor at rest: every root double (the two planes)."""
+    r = rc.Rotor(beam="timoshenko")
+    r.shaft(np.linspace(0.0, 1.2, n_elements + 1), diameter=0.05)
+    r.disk(0.4, mass=20.0, Ip=0.3, Id=0.15)
+    r.spring(0.0, kyy=1e7, kzz=1e7, cyy=1e3, czz=1e3)
+    r.spring(1.2, kyy=1e7, kzz=1e7, cyy=1e3, czz=1e3)
+    return r
+
+
+@pytest.mark.parametrize("name, rotor, speed", [
+    ("ross 24", rotorcas_rotor(spec(24)), 700.0), ("ross 48", rotorcas_rotor(spec(48)), 0.0),
+    ("double roots", _isotropic(24), 0.0)], ids=["ross 24", "ross 48", "double roots"])
+def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, rotor, speed):
+    """From VALUES_FROM DOFs the needed vectors come from inverse iteration after an
+    eigenvalues-only decomposition: against the decomposition with vectors, the same roots
+    (to 1e-11), bounds, verdict and vectors (|v^H v_ref| = 1 to 1e-10); with double roots
+    (which inverse iteration cannot separate) the full decomposition itself."""
+    _, M, D, K, _ = linear_system(rotor, speed)
+    assert M.shape[0] >= rt.VALUES_FROM
+    need = 16
+    ref = rt._solve_all(M, D, K, 0)
+    got = rt._solve_all(M, D, K, 0, need)
+    np.testing.assert_allclose(got[0], ref[0], rtol=1e-11)
+    np.testing.assert_allclose(got[2], ref[2], rtol=1e-10)
+    ok = ref[0].real <= STABILITY_TOL * np.abs(ref[0]) + ref[2]
+    assert np.array_equal(got[0].real <= STABILITY_TOL * np.abs(got[0]) + got[2], ok)
+    lam, vec = rt._oscillatory(got[0], got[1])
+    lam_r, vec_r = rt._oscillatory(ref[0], ref[1])
+    np.testing.assert_allclose(lam[:need], lam_r[:need], rtol=1e-11)
+    dot = np.abs(np.sum(np.conj(vec[:, :need]) * vec_r[:, :need], axis=0)) / (
+        np.linalg.norm(vec[:, :need], axis=0) * np.linalg.norm(vec_r[:, :need], axis=0))
+    np.testing.assert_allclose(dot, 1.0, rtol=0, atol=1e-10)
+    if name == "double roots":
+        np.testing.assert_array_equal(got[1], ref[1])
+    else:
+        assert np.isnan(vec[:, need:]).all()
