@@ -225,21 +225,41 @@ def _oscillatory(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarr
 def _solve_sparse(
     Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_modes: int
 ) -> tuple[np.ndarray, np.ndarray] | None:
-    """The lowest modes by shift-invert Arnoldi on the pencil (A, B) of the first-order form,
-    A = [[0, I], [-K, -D]], B = [[I, 0], [0, M]]; None if the pencil cannot be factorised at
-    the shift (a rigid-body mode: then the dense solver is used)."""
+    """The lowest modes by Arnoldi on the inverse first-order form (the largest mu = 1/lambda
+    of A^-1 = [[-K^-1 D, -K^-1 M], [I, 0]], the same operator as shift-invert about 0),
+    applied through a sparse LU of K; None if K cannot be factorised (a rigid-body mode:
+    then the dense solver is used).
+
+    The state is [q, lambda q / w0] with w0 ~ the slowest |lambda| (the Rayleigh quotient of
+    K's deflection under M's inertia load): unscaled, the q half of a slow mode's Krylov
+    vectors is ~1/|lambda| of the other and its roots lose ~3 digits (1e-9 instead of 1e-12).
+    """
     n = Mr.shape[0]
-    I = sp.identity(n, format="csc")
-    A = sp.bmat([[None, I], [sp.csc_matrix(-Kr), sp.csc_matrix(-Dr)]], format="csc")
-    B = sp.bmat([[I, None], [None, sp.csc_matrix(Mr)]], format="csc")
+    try:
+        lu = spla.splu(sp.csc_matrix(Kr))
+    except RuntimeError:  # exactly singular
+        return None
+    u = lu.solve(Mr @ np.ones(n))
+    w0 = float(np.sqrt(abs(u @ Kr @ u) / max(abs(u @ Mr @ u), 1e-300)))
+    if not (np.isfinite(w0) and w0 > 0):
+        w0 = 1.0
+    Ms, Ds = sp.csr_matrix(Mr), sp.csr_matrix(Dr)
+
+    def matvec(x: np.ndarray) -> np.ndarray:
+        x = np.ravel(x)
+        q, p = x[:n], x[n:] * w0
+        return np.concatenate([-lu.solve(Ds @ q + Ms @ p), q / w0])
+
+    op = spla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
     k = min(2 * n_modes + 8, 2 * n - 2)
     # a fixed start (ARPACK's own is random): the same modes, to the bit, on every call
     v0 = np.random.default_rng(0).standard_normal(2 * n)
     try:
-        lam, vec = spla.eigs(A, k=k, M=B, sigma=0.0, which="LM", tol=1e-12, v0=v0)
+        mu, vec = spla.eigs(op, k=k, which="LM", tol=1e-12, v0=v0)
     except (RuntimeError, spla.ArpackError):
         return None
-    lam, vec = _oscillatory(lam, vec[:n])
+    ok = np.abs(mu) > 0
+    lam, vec = _oscillatory(1.0 / mu[ok], vec[n:, ok])
     if lam.size < n_modes:
         return None
     return lam, vec

@@ -82,3 +82,16 @@ def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, rotor, speed)
         np.testing.assert_array_equal(got[1], ref[1])
     else:
         assert np.isnan(vec[:, need:]).all()
+
+
+@pytest.mark.parametrize("speed", [0.0, 500.0, 1000.0])
+def test_arnoldi_lowest_modes_agree_with_the_dense_decomposition(speed):
+    """From SPARSE_FROM DOFs modal(n_modes=k) takes the lowest modes from Arnoldi on the
+    inverse form: the dense decomposition's roots to 1e-11 and their vectors."""
+    _, M, D, K, _ = linear_system(rotorcas_rotor(spec(48)), speed)
+    got = rt._solve_sparse(M, D, K, 16)
+    lam, vec = rt._oscillatory(*rt._solve_all(M, D, K, 0)[:2])
+    np.testing.assert_allclose(got[0][:16], lam[:16], rtol=1e-11)
+    dot = np.abs(np.sum(np.conj(got[1][:, :16]) * vec[:, :16], axis=0)) / (
+        np.linalg.norm(got[1][:, :16], axis=0) * np.linalg.norm(vec[:, :16], axis=0))
+    np.testing.assert_allclose(dot, 1.0, rtol=0, atol=1e-12)
