@@ -50,30 +50,43 @@ def _band_entries(n: int, band: int) -> tuple[np.ndarray, np.ndarray]:
     return i, j
 
 
-def _solver(M: np.ndarray, D: np.ndarray, K: np.ndarray, band: int | None
-            ) -> Callable[[complex, np.ndarray], np.ndarray]:
-    """``solve(lam, rhs)`` = P(lam)^-1 rhs, by a banded LU when the band is narrow (LAPACK's
-    gesv / gbsv called directly: on these small systems the wrappers' checks cost more than
-    the factorisation)."""
+Solve = Callable[[np.ndarray], np.ndarray]
+
+
+def _factoriser(M: np.ndarray, D: np.ndarray, K: np.ndarray, band: int | None
+                ) -> Callable[[complex], Solve]:
+    """``factor(lam)`` -> ``solve(rhs)`` = P(lam)^-1 rhs: the LU of P(lam), banded when the
+    band is narrow (LAPACK's getrf/getrs or gbtrf/gbtrs called directly: on these small
+    systems the wrappers' checks cost more than the factorisation); raises LinAlgError when
+    P(lam) is exactly singular."""
     n = M.shape[0]
     if band is None or 4 * band + 2 >= n:
-        def dense(lam: complex, rhs: np.ndarray) -> np.ndarray:
-            return np.linalg.solve((lam * lam) * M + lam * D + K, rhs)
+        getrf, getrs = sla.get_lapack_funcs(("getrf", "getrs"), dtype=complex)
+
+        def dense(lam: complex) -> Solve:
+            lu, piv, info = getrf((lam * lam) * M + lam * D + K, overwrite_a=True)
+            if info != 0:
+                raise np.linalg.LinAlgError("P(lambda) is singular")
+            return lambda rhs: np.asarray(getrs(lu, piv, rhs)[0])
 
         return dense
-    gbsv = sla.get_lapack_funcs("gbsv", dtype=complex)
+    gbtrf, gbtrs = sla.get_lapack_funcs(("gbtrf", "gbtrs"), dtype=complex)
     rows, cols = _band_entries(n, band)
-    # gbsv's band storage, with band rows above for the fill-in: ab[2 band + i - j, j]
+    # LAPACK's band storage with band rows above for the fill-in: ab[2 band + i - j, j]
     slot = (2 * band + rows - cols, cols)
-    m, d, k = M[rows, cols], D[rows, cols], K[rows, cols]
+    bands = []
+    for X in (M, D, K):
+        ab = np.zeros((3 * band + 1, n))
+        ab[slot] = X[rows, cols]
+        bands.append(ab)
+    abM, abD, abK = bands
 
-    def banded(lam: complex, rhs: np.ndarray) -> np.ndarray:
-        ab = np.zeros((3 * band + 1, n), dtype=complex)
-        ab[slot] = (lam * lam) * m + lam * d + k
-        _, _, x, info = gbsv(band, band, ab, rhs, overwrite_ab=True, overwrite_b=False)
+    def banded(lam: complex) -> Solve:
+        lu, piv, info = gbtrf((lam * lam) * abM + lam * abD + abK, band, band,
+                              overwrite_ab=True)
         if info != 0:
             raise np.linalg.LinAlgError("P(lambda) is singular")
-        return np.asarray(x)
+        return lambda rhs: np.asarray(gbtrs(lu, band, band, rhs, piv)[0])
 
     return banded
 
@@ -95,7 +108,7 @@ def refine_root(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: complex, v: np
 
     ``band``: the common bandwidth of M, D, K (:func:`bandwidth`), for banded factorisations.
     """
-    solve = _solver(M, D, K, band)
+    factor = _factoriser(M, D, K, band)
     v = np.asarray(v, dtype=complex)
     v = v / np.linalg.norm(v)
     lam = complex(lam)
@@ -106,7 +119,7 @@ def refine_root(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: complex, v: np
         Mv = M @ v.real + 1j * (M @ v.imag)
         rhs = (2.0 * lam) * Mv + (D @ v.real + 1j * (D @ v.imag))
         try:
-            x = solve(lam, rhs)
+            x = factor(lam)(rhs)
         except (np.linalg.LinAlgError, ValueError):
             return None  # P(lam) exactly singular: a guess on a root is left to the caller
         den = np.vdot(v, x)
@@ -145,7 +158,7 @@ def root_vectors(M: np.ndarray, D: np.ndarray, K: np.ndarray, roots: np.ndarray,
     out = np.empty((n, roots.size), dtype=complex)
     if roots.size == 0:
         return out
-    solve = _solver(M, D, K, bandwidth(M, D, K))
+    factor = _factoriser(M, D, K, bandwidth(M, D, K))
     start = np.asarray(np.random.default_rng(1).standard_normal(n), dtype=complex)
     for c, lam in enumerate(roots):
         d = np.abs(others - lam)
@@ -155,9 +168,10 @@ def root_vectors(M: np.ndarray, D: np.ndarray, K: np.ndarray, roots: np.ndarray,
         # that the factorisation never meets an exact zero pivot
         shift = lam * (1.0 + 8 * np.finfo(float).eps)
         try:
-            x1 = solve(shift, start)
+            solve = factor(shift)
+            x1 = solve(start)
             x1 /= np.linalg.norm(x1)
-            x2 = solve(shift, x1)
+            x2 = solve(x1)
             x2 /= np.linalg.norm(x2)
         except (np.linalg.LinAlgError, ValueError):
             return None
