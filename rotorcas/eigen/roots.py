@@ -35,22 +35,26 @@ def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
     |lambda_min|, the direct one is ~ eps |lambda_max|^2) the direct form would give no root
     to the merge and is not decomposed at all: the same roots, one decomposition.
 
-    ``need``: only the lowest ``need`` oscillatory roots need their vectors.  Those are the
-    slow roots, taken from the inverse form, so the general direct form is then solved for
-    its eigenvalues alone (NaN vectors), and again with vectors should one of those roots
-    come from it after all.
+    ``need``: only the lowest ``need`` oscillatory roots need their vectors (NaN for the
+    others).  Those are the slow roots, taken from the inverse form, so the general direct
+    form is then solved for its eigenvalues alone, and again with vectors should one of
+    those roots come from it after all; from :data:`VALUES_FROM` DOFs the inverse form too
+    is solved for its eigenvalues alone and the needed vectors found by inverse iteration
+    (:func:`_values_then_vectors`).
     """
     symmetric = not np.any(Dr) and np.allclose(Kr, Kr.T, rtol=0, atol=1e-14 * np.abs(Kr).max())
     if symmetric:
         direct = _direct_symmetric(Mr, Kr)
         inverse = None if n_rigid else _inverse_symmetric(Mr, Kr) or _inverse(Mr, Dr, Kr)
     else:
-        first = _first_order(Mr, Dr, Kr)
-        if need is not None and not n_rigid and first is not None and Mr.shape[0] >= VALUES_FROM:
-            found = _values_then_vectors(Mr, Dr, Kr, need, first)
+        if need is not None and not n_rigid and Mr.shape[0] >= VALUES_FROM:
+            found = _values_then_vectors(Mr, Dr, Kr, need)
             if found is not None:
                 return found
         inverse = None if n_rigid else _inverse(Mr, Dr, Kr)
+        if inverse is not None and _surely_inverse_only(Mr, Dr, Kr, inverse):
+            return _sorted(inverse)
+        first = _first_order(Mr, Dr, Kr)
         if inverse is not None and (first is None or _inverse_everywhere(inverse, *first)):
             # the direct form would contribute no root to the merge: skip its decomposition
             return _merge(None, inverse) if first is None else _sorted(inverse)
@@ -72,14 +76,14 @@ def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
 VALUES_FROM = 48
 
 
-def _values_then_vectors(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, need: int,
-                         first: tuple[np.ndarray, float]) -> _Roots | None:
+def _values_then_vectors(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, need: int
+                         ) -> _Roots | None:
     """The roots of :func:`_solve_all` when the inverse form gives them all, from its
     eigenvalues alone, with the vectors of the lowest ``need`` oscillatory roots by inverse
     iteration on the quadratic problem (NaN for the others); None otherwise (a root from the
     direct form, or a cluster among the needed roots): the caller then decomposes in full."""
     inverse = _inverse(Mr, Dr, Kr, vectors=False)
-    if inverse is None or not _inverse_everywhere(inverse, *first):
+    if inverse is None or not _surely_inverse_only(Mr, Dr, Kr, inverse):
         return None
     lam, vec, bound = _sorted(inverse)
     osc = np.flatnonzero((lam.imag > 0) & (lam.imag > 1e-3 * np.abs(lam)))
@@ -96,6 +100,33 @@ def _inverse_everywhere(inverse: _Roots, A: np.ndarray, bound: float) -> bool:
     are there and each one's bound is below the direct form's (one number, ``bound``, known
     from the norm of A before any decomposition)."""
     return bool(inverse[0].size == A.shape[0] and np.all(inverse[2] < bound))
+
+
+def _surely_inverse_only(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, inverse: _Roots
+                         ) -> bool:
+    """A sufficient test for :func:`_inverse_everywhere` without building A: its bound is
+    _ROUNDOFF ||A||_1, and ||A||_1 is at least the 1-norm of any of its columns, so a few
+    columns of M^-1 K and M^-1 D (the largest, were M diagonal) give a lower bound L.
+    True only when M is invertible, all 2n roots are there and every root's bound is below
+    _ROUNDOFF L / 2: the exact test would then say True too (the factor 2 covers
+    any rounding of the column sums), so the roots are the same to the bit."""
+    n = Mr.shape[0]
+    if inverse[0].size != 2 * n:
+        return False
+    try:
+        lu = sla.lu_factor(Mr, check_finite=True)
+    except (np.linalg.LinAlgError, ValueError):
+        return False
+    if not np.all(np.diag(lu[0]) != 0):
+        return False
+    # the columns of M^-1 X largest with M^-1 taken as its diagonal: |X|^T (1 / |diag M|)
+    inv_mass = 1.0 / np.maximum(np.abs(np.diag(Mr)), 1e-300)
+    cols = []
+    for X in (Kr, Dr):
+        pick = np.argsort(inv_mass @ np.abs(X))[-3:]
+        cols.append(np.abs(sla.lu_solve(lu, X[:, pick])).sum(axis=0).max())
+    low = max(cols[0], 1.0 + cols[1])
+    return bool(np.all(inverse[2] < 0.5 * _ROUNDOFF * low))
 
 
 def _sorted(roots: _Roots) -> _Roots:
