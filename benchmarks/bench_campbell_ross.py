@@ -8,6 +8,12 @@ side as a check that the two solve the same problem.  Times are taken side by si
 run (best of ``--repeat``, each on freshly built rotors; ``--clock cpu`` for CPU time),
 BLAS pinned to one thread.
 
+The two do not do the same work at every mesh: below 150 reduced DOFs (6 and 24 elements
+here) rotorcas computes every eigenvalue at every speed for its stability verdict, one dense
+decomposition of the 2n x 2n inverse first-order form per speed (at 24 elements that alone
+is ~8 ms a speed); ROSS, and rotorcas from 150 DOFs (48 elements), find only the lowest modes
+by Arnoldi.
+
 Skipped, with a message, when ROSS is not installed
 (``pip install ross-rotordynamics==2.3.0 "plotly<6"``).
 

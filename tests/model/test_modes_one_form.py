@@ -35,6 +35,8 @@ def test_one_decomposition_gives_the_two_form_roots(name, rotor, speed, skipped)
     inverse = rt._inverse(M, D, K)
     A, bound = rt._first_order(M, D, K)
     assert rt._inverse_everywhere(inverse, A, bound) is skipped
+    # the cheap sufficient test (a lower bound of ||A||) decides the same in these cases
+    assert rt._surely_inverse_only(M, D, K, inverse) is skipped
     # the two-form computations _solve_all did before (need: direct eigenvalues alone);
     # with ``need`` from VALUES_FROM DOFs see the next test
     cases = [(None, True)] + [(4, False)] * (M.shape[0] < rt.VALUES_FROM or not skipped)
