@@ -179,12 +179,14 @@ def _log_decrement(lam: complex) -> float:
 class _BranchPicker:
     """The root of branch j at any speed between two grid points.
 
-    Found by inverse iteration on the quadratic eigenproblem at that speed, from the linear
-    interpolation of the branch's root between the grid points and its vector at the nearer
-    one; accepted when it converges near that estimate (closer than half the distance to any
-    other root of the pool at either grid point) with the branch's whirl sense.  Otherwise,
-    or with ``lams`` None, as before: the full lowest modes at that speed, and of those of
-    the branch's whirl the one whose frequency is closest to the interpolated frequency."""
+    Found by inverse iteration on the quadratic eigenproblem at that speed, started from the
+    branch's roots already known nearest that speed (its grid roots, then those the root
+    finder has visited) and the nearest one's vector; accepted when it converges near the
+    line between the branch's grid roots (closer than half the distance to any other root
+    of the pool at either grid point) with the branch's whirl sense.  At a grid speed the
+    grid's root itself.  Otherwise, or with ``lams`` None, as before: the full lowest modes
+    at that speed, and of those of the branch's whirl the one whose frequency is closest to
+    the interpolated frequency."""
 
     def __init__(self, rotor: Rotor, speeds: np.ndarray, F: np.ndarray, whirl: np.ndarray,
                  pool: int, lams: list[tuple[np.ndarray, np.ndarray]] | None,
