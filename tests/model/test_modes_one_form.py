@@ -70,7 +70,12 @@ def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, rotor, speed)
     need = 16
     ref = rt._solve_all(M, D, K, 0)
     got = rt._solve_all(M, D, K, 0, need)
-    np.testing.assert_allclose(got[0], ref[0], rtol=1e-11)
+    # the two LAPACK paths (eigenvalues alone, eigenvalues with vectors) round differently,
+    # and on the largest roots of these stiff models by how much depends on the BLAS threads
+    # (7e-11 relative with two): every root agrees within its own round-off bound, and to
+    # 1e-9 relative
+    assert np.all(np.abs(got[0] - ref[0]) <= ref[2])
+    np.testing.assert_allclose(got[0], ref[0], rtol=1e-9)
     np.testing.assert_allclose(got[2], ref[2], rtol=1e-10)
     ok = ref[0].real <= STABILITY_TOL * np.abs(ref[0]) + ref[2]
     assert np.array_equal(got[0].real <= STABILITY_TOL * np.abs(got[0]) + got[2], ok)
