@@ -78,8 +78,10 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
 
     ``jacobian_samples`` (N_s, nb2, 2 nb2): the film Jacobians at N_s = 2H + 1 equispaced
     times of the period, as the Fourier solve has them.  Where their trigonometric series has
-    decayed (its top two harmonics below :data:`JACOBIAN_TAIL` of its largest coefficient,
-    which bounds the interpolation error), the Jacobians at the collocation points are
+    decayed (the upper third of its harmonics below :data:`JACOBIAN_TAIL` of its largest
+    coefficient: what lies beyond the samples' band folds back onto those harmonics, so this
+    bounds the interpolation error of a decaying series), the Jacobians at the collocation
+    points are
     interpolated from them instead of evaluated; otherwise they are evaluated.
     """
     if dense is None:
@@ -106,8 +108,8 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     return mu[np.argsort(-np.abs(mu))]
 
 
-#: largest relative size of the top two harmonics of the film Jacobians' samples for which
-#: the collocation points' Jacobians are interpolated (the interpolation error is about this)
+#: largest relative size of the upper third of the harmonics of the film Jacobians' samples
+#: for which the collocation points' Jacobians are interpolated (about the interpolation error)
 JACOBIAN_TAIL = 1e-12
 
 
@@ -121,7 +123,7 @@ def _interpolated_jacobians(samples: np.ndarray, w0: float, tau: np.ndarray,
     H = (Ns - 1) // 2
     coef = (np.fft.fft(samples.reshape(Ns, -1), axis=0) / Ns)[: H + 1]
     amp = np.abs(coef).max(axis=1)
-    if amp[H - 1 :].max() > JACOBIAN_TAIL * amp.max():
+    if amp[H - H // 3 :].max() > JACOBIAN_TAIL * amp.max():
         return None
     d = tau.size // scheme.intervals
     return fourier_series(coef, w0, tau).reshape(scheme.intervals, d, *samples.shape[1:])

@@ -133,10 +133,11 @@ def test_jacobian_samples_that_have_not_decayed_are_not_interpolated():
 
     t = np.arange(25) / 25
     samples = np.zeros((25, 2, 4))
-    samples[:, 0, 0] = 1.0 + 1e-9 * np.cos(2 * np.pi * 12 * t)  # a top harmonic of 1e-9
     tau = np.linspace(0.0, 1.0, 96, endpoint=False)
     scheme = CollocationScheme(16, 6, "radau")
-    assert _interpolated_jacobians(samples, 2 * np.pi, tau, scheme) is None
+    for m in (8, 9, 12):  # 1e-9 anywhere in the upper third (H = 12: harmonics 8 to 12)
+        samples[:, 0, 0] = 1.0 + 1e-9 * np.cos(2 * np.pi * m * t)
+        assert _interpolated_jacobians(samples, 2 * np.pi, tau, scheme) is None
     samples[:, 0, 0] = 1.0 + 1e-3 * np.cos(2 * np.pi * 3 * t)  # decayed: interpolated exactly
     got = _interpolated_jacobians(samples, 2 * np.pi, tau, scheme)
     np.testing.assert_allclose(got.reshape(96, 2, 4)[:, 0, 0],
