@@ -142,3 +142,33 @@ def test_jacobian_samples_that_have_not_decayed_are_not_interpolated():
     got = _interpolated_jacobians(samples, 2 * np.pi, tau, scheme)
     np.testing.assert_allclose(got.reshape(96, 2, 4)[:, 0, 0],
                                1.0 + 1e-3 * np.cos(2 * np.pi * 3 * tau), rtol=0, atol=1e-15)
+
+
+def test_linear_interval_map_has_the_radau_stability_function_of_each_mode():
+    """Without films the interval map Phi_x is R(h A0) for the Radau IIA stability function
+    R(z) = 1 + z b^T (I - z a)^-1 1 (a closed form per mode): its eigenvalues are R(h lambda)
+    for the eigenvalues lambda of the damped, gyroscopic 2-DOF rotor."""
+    import casadi as ca
+
+    from rotorcas.dynamics.system import DynamicSystem
+
+    M = np.diag([2.0, 2.0])
+    D = np.array([[30.0, 400.0], [-400.0, 30.0]])  # damping and a gyroscopic coupling
+    K = np.array([[8e5, 1e4], [2e4, 6e5]])
+    u, v, p = ca.SX.sym("u", 0), ca.SX.sym("v", 0), ca.SX.sym("p", 0)
+    system = DynamicSystem(speed=500.0, nonlinearity="linear", M=M, D=D, K=K, T=np.eye(2),
+                           E=np.zeros((0, 2)), unbalance=np.zeros(2, complex),
+                           f_nl=ca.Function("f", [u, v, p], [ca.SX(0, 1)]), p=np.zeros(0))
+    A0 = np.block([[np.zeros((2, 2)), np.eye(2)],
+                   [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    lam = np.linalg.eigvals(A0)
+    for degree, intervals in ((2, 7), (4, 5), (6, 16)):
+        scheme = CollocationScheme(intervals, degree, "radau")
+        period = 2 * np.pi / 500.0
+        h = period / intervals
+        _, a, b = butcher(degree, "radau")
+        R = [1 + z * b @ np.linalg.solve(np.eye(degree) - z * a, np.ones(degree))
+             for z in h * lam]
+        got = np.linalg.eigvals(RadauMonodromy(system, period, scheme).Phi_x)
+        for r in R:
+            assert np.min(np.abs(got - r)) < 1e-12 * max(1.0, abs(r))
