@@ -96,6 +96,9 @@ class CondensedStatics:
         """``(s, D, multipliers, iterations, residual)``: as :meth:`solve`, with every
         constraint's multiplier (supports, then ties) and the final film force mismatch."""
         b = self.model.offsets if offsets is None else np.asarray(offsets, dtype=float)
+        if not self.model.bearings:  # no film: the journal-held solve is the solution
+            s = np.zeros(0)
+            return s, self.D(b, s), self.lam(b, s), 0, 0.0
         mu_S = self.mu.per_journal
         if s0 is None:
             s0 = journal_start(self.model, -self.mu(b, np.zeros(mu_S.shape[1])), speed)

@@ -358,6 +358,11 @@ def continuation(
                            harmonic_tol=harmonic_tol, floquet=False, tol=tol)
     H = first.info["harmonics"]
     system0 = first.system
+    if not system0.E.shape[0]:
+        raise ModelError(
+            "continuation follows the orbit of the oil-film journals, and this rotor has none: "
+            "its response is linear in the unbalance, so sweep it with "
+            "rc.unbalance_response(rotor, speeds) (or rc.periodic_orbit at each speed)")
     ops = FourierOperators(system0, k, H)
     U = _samples((first.coefficients @ system0.E.T).T, ops)
     tr = _Tracker(family, k, H, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size), w_ref,

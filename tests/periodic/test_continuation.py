@@ -110,3 +110,22 @@ def test_incomplete_branch_says_so(caplog):
         full = rc.continuation(fam, (60.0, 80.0), floquet=False)
     assert full.complete and full.last_speed == pytest.approx(80.0, rel=1e-9)
     assert not [r for r in caplog.records if "incomplete" in r.getMessage()]
+
+
+def test_a_rotor_without_films_is_refused_with_the_sweep_to_use_and_its_statics_solve():
+    """No journals, nothing for the continuation to follow: a clear error naming the linear
+    sweep (it was a bare numpy ValueError); its condensed statics are the journal-held
+    solve, equal to the direct KKT solve."""
+    from rotorcas.equilibrium.condensed import condensed_statics
+
+    r = rc.Rotor()
+    r.shaft(np.linspace(0.0, 0.6, 7), diameter=0.02)
+    r.disk(0.3, mass=10.0, Ip=0.1, Id=0.05)
+    r.support(0.0, "pinned")
+    r.support(0.6, "pinned")
+    r.unbalance(0.3, 1e-4)
+    with pytest.raises(rc.ModelError, match="unbalance_response"):
+        rc.continuation(r, speeds=(200.0, 260.0), nonlinearity="linear", step=20.0)
+    s, D, it = condensed_statics(r.model).solve(300.0)
+    assert s.size == 0 and it == 0
+    np.testing.assert_allclose(D, rc.static(r).D, rtol=0, atol=1e-12 * np.abs(D).max())
