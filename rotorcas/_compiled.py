@@ -45,7 +45,7 @@ class FastFunction:
         self.function = ca.Function(function)
         self._in_shapes = [(function.size1_in(i), function.size2_in(i))
                            for i in range(function.n_in())]
-        for i, shape in enumerate(self._in_shapes):
+        for i in range(function.n_in()):
             if not function.sparsity_in(i).is_dense():
                 raise ValueError(f"{function.name()}: input {function.name_in(i)!r} is sparse; "
                                  "fast() needs dense inputs")

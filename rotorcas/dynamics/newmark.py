@@ -155,8 +155,9 @@ def newmark_banded(system: DynamicSystem, dt: float, n_newton: int, x0: np.ndarr
                    + fc * np.cos(w * tn) + fs * np.sin(w * tn))
             qn = lu.solve(rhs)
             if nb2:
-                # a Ctrl-C inside the compiled call comes back as None outputs
-                # through buffers: the generic call's conversions cost more than the step
+                # through buffers: the generic call's conversions cost more than the step (a
+                # Ctrl-C raises KeyboardInterrupt when the call returns; chunked() keeps the
+                # chunks done)
                 fj, cj = newton(E @ qn, E @ q, E @ v, W, p, dt)
                 qn = qn + SB @ fj.ravel()
                 corr[i] = cj.ravel()

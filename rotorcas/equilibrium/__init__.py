@@ -105,10 +105,7 @@ def static(
     if model.bearings:
         check_eps_max(model, D, speed, method)
     lam_ties = lam[nf:]
-    # the tie rows of the constraint matrix are +1 at the slave DOF and -1 at the master
-    # (Model.constraint_matrix): P_ties lam scattered directly, without slicing the matrix
-    F_ma = -(np.bincount(model.ties[:, 0], lam_ties, model.n_dofs)
-             - np.bincount(model.ties[:, 1], lam_ties, model.n_dofs))
+    F_ma = -model.tie_forces(lam_ties)
     return StaticSolution(
         speed=float(speed),
         D=D,

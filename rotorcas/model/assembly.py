@@ -180,6 +180,12 @@ class Model:
         vals = np.concatenate([np.ones(nf), np.ones(nt), -np.ones(nt)])
         return sp.csr_matrix((vals, (rows, cols)), shape=(nf + nt, self.n_dofs))
 
+    def tie_forces(self, lam_ties: np.ndarray) -> np.ndarray:
+        """``P_ties lam_ties`` with P_ties the tie rows of :attr:`constraint_matrix`
+        transposed (+1 at each tie's slave DOF, -1 at its master), without slicing it."""
+        return (np.bincount(self.ties[:, 0], lam_ties, self.n_dofs)
+                - np.bincount(self.ties[:, 1], lam_ties, self.n_dofs))
+
     @property
     def constraint_rhs(self) -> np.ndarray:
         """Right-hand side of the constraints: zeros for supports, offsets for ties."""

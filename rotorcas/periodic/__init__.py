@@ -24,7 +24,7 @@ from ..dynamics.system import DynamicSystem, dynamic_system
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .collocation import CollocationScheme, IntervalOperators, solve_collocation
-from .first_order import evaluate, force_kernel
+from .first_order import journal_jacobians
 from .fourier import FourierOperators, harmonic_amplitudes, harmonic_tail, solve_fourier
 from .monodromy import RadauMonodromy
 from .orbit import PeriodicOrbit, classify_multipliers, fourier_series
@@ -81,8 +81,7 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     decayed (the upper third of its harmonics below :data:`JACOBIAN_TAIL` of its largest
     coefficient: what lies beyond the samples' band folds back onto those harmonics, so this
     bounds the interpolation error of a decaying series), the Jacobians at the collocation
-    points are
-    interpolated from them instead of evaluated; otherwise they are evaluated.
+    points are interpolated from them instead of evaluated; otherwise they are evaluated.
     """
     if dense is None:
         dense = system.n < DENSE_BELOW or system.journal_columns is None
@@ -103,7 +102,7 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     else:
         ops = IntervalOperators(system, period, scheme)
     if Jf is None:
-        Jf = _journal_jacobians(system, Y, ops.N, ops.d)
+        Jf = journal_jacobians(system, Y, ops.N, ops.d)
     mu = np.linalg.eigvals(ops.monodromy(Jf))
     return mu[np.argsort(-np.abs(mu))]
 
@@ -127,15 +126,6 @@ def _interpolated_jacobians(samples: np.ndarray, w0: float, tau: np.ndarray,
         return None
     d = tau.size // scheme.intervals
     return fourier_series(coef, w0, tau).reshape(scheme.intervals, d, *samples.shape[1:])
-
-
-def _journal_jacobians(system: DynamicSystem, Y: np.ndarray, N: int, d: int) -> np.ndarray:
-    """Film Jacobians (N, d, nb2, 2 nb2) at the journal states Y (N d, 2 nb2)."""
-    nb2 = system.E.shape[0]
-    if nb2 == 0:
-        return np.zeros((N, d, 0, 0))
-    _, Ju, Jv = evaluate(force_kernel(system, N * d), Y[:, :nb2].T, Y[:, nb2:].T, system.p)
-    return np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
 
 
 def _butcher_nodes(scheme: CollocationScheme) -> np.ndarray:

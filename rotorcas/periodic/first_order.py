@@ -16,7 +16,7 @@ from .._cache import cached_for
 from .._compiled import fast
 from ..dynamics.system import DynamicSystem
 
-__all__ = ["FirstOrder", "evaluate", "force_kernel"]
+__all__ = ["FirstOrder", "evaluate", "force_kernel", "journal_jacobians"]
 
 
 @dataclass(frozen=True)
@@ -71,3 +71,13 @@ def evaluate(kernel: ca.Function, U: np.ndarray, V: np.ndarray, p: np.ndarray
     Ju = Ju.reshape(nb2, m, nb2).transpose(1, 0, 2)
     Jv = Jv.reshape(nb2, m, nb2).transpose(1, 0, 2)
     return F, Ju, Jv
+
+
+def journal_jacobians(system: DynamicSystem, Y: np.ndarray, N: int, d: int) -> np.ndarray:
+    """Film Jacobians [dF/du, dF/dv] (N, d, nb2, 2 nb2) at the journal states Y (N d, 2 nb2)
+    of N intervals of d collocation points, from one call of :func:`force_kernel`."""
+    nb2 = system.E.shape[0]
+    if nb2 == 0:
+        return np.zeros((N, d, 0, 0))
+    _, Ju, Jv = evaluate(force_kernel(system, N * d), Y[:, :nb2].T, Y[:, nb2:].T, system.p)
+    return np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)

@@ -26,7 +26,7 @@ from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
 from .collocation import CollocationScheme, _butcher, stage_blocks
-from .first_order import evaluate, force_kernel
+from .first_order import journal_jacobians
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
 
@@ -77,15 +77,15 @@ class SparseMonodromy:
             self._lu.append((i, False))
         # the factorised shifts as one block-diagonal banded matrix: one solve per interval
         # for all of them (the per-call overhead of a solve is most of its cost here)
-        kept = [i for i, (_, conj) in enumerate(self._lu) if not conj]
-        self._stacked = BandedLU(P.repeated(len(kept)), np.concatenate(
-            [(K * self.shifts[i] ** 2 + D * self.shifts[i] + M).astype(complex) for i in kept]))
+        self._unique = [i for i, (_, conj) in enumerate(self._lu) if not conj]
+        self._stacked = BandedLU(P.repeated(len(self._unique)), np.concatenate(
+            [(K * self.shifts[i] ** 2 + D * self.shifts[i] + M).astype(complex)
+             for i in self._unique]))
         # x_{k+1} = x_k + sum_i w_i (X_i - x_k) with w = b^T a^-1 (w = e_d for Radau IIA)
         self.w = np.linalg.solve(a.T, b)
         self.n, self.nb2, self.d, self.N, self.h, self.a = n, nb2, d, N, h, a
         # the stage states are sum_i V[:, i] Yt_i; a conjugate pair contributes twice the
-        # real part of one of its members, so only the factorised shifts are kept
-        self._unique = [i for i, (_, conj) in enumerate(self._lu) if not conj]
+        # real part of one of its members, so only the factorised shifts (_unique) are kept
         paired = {src for src, conj in self._lu if conj}
         self._Vu = V[:, self._unique] * np.array([2.0 if i in paired else 1.0
                                                   for i in self._unique])
@@ -126,9 +126,7 @@ class SparseMonodromy:
         self.Phi_F = Phi_F.reshape(2 * n, d * nb2)
         # the film Jacobians at the collocation points, interval by interval
         if Jf is None:
-            kernel = force_kernel(system, N * d)
-            _, Ju, Jv = evaluate(kernel, Y[:, :nb2].T, Y[:, nb2:].T, system.p)
-            Jf = np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
+            Jf = journal_jacobians(system, Y, N, d)
         blk = stage_blocks(Jf)
         A = np.eye(d * 2 * nb2)[None] - self.CQ[None] @ blk
         # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx)

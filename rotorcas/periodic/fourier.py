@@ -129,19 +129,19 @@ class FourierOperators:
         J = np.eye(N * nb2) - LdF.transpose(1, 0, 2).reshape(N * nb2, N * nb2)
         return R, J
 
+    def _evaluated(self, U: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(F, Ju, Jv) at the samples U: the last residual's if it was evaluated there."""
+        if self._last is not None and np.array_equal(self._last[0], U):
+            return self._last[1:]
+        return evaluate(self.kernel, U, U @ self.Dt.T, self.system.p)
+
     def forces(self, U: np.ndarray) -> np.ndarray:
         """Journal forces at the samples, (2 nb, N)."""
-        if self._last is not None and np.array_equal(self._last[0], U):
-            return self._last[1]  # the residual was just evaluated here
-        F, _, _ = evaluate(self.kernel, U, U @ self.Dt.T, self.system.p)
-        return F
+        return self._evaluated(U)[0]
 
     def jacobian_samples(self, U: np.ndarray) -> np.ndarray:
         """Film Jacobians [dF/dU, dF/dU'] at the samples, (N, 2 nb, 4 nb)."""
-        if self._last is not None and np.array_equal(self._last[0], U):
-            Ju, Jv = self._last[2], self._last[3]
-        else:
-            _, Ju, Jv = evaluate(self.kernel, U, U @ self.Dt.T, self.system.p)
+        _, Ju, Jv = self._evaluated(U)
         return np.concatenate([Ju, Jv], axis=2)
 
     def coefficients(self, U: np.ndarray) -> np.ndarray:

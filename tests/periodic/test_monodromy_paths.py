@@ -20,11 +20,11 @@ from rotorcas.dynamics import dynamic_system
 from rotorcas.periodic import (
     FLOQUET,
     CollocationScheme,
-    _journal_jacobians,
     _journal_states,
     floquet_multipliers,
 )
 from rotorcas.periodic.collocation import IntervalOperators, butcher
+from rotorcas.periodic.first_order import journal_jacobians
 from rotorcas.periodic.monodromy import RadauMonodromy
 
 from .conftest import PROBLEMS
@@ -66,7 +66,7 @@ def _orbit_jacobians(rotor, speed, scheme):
     t = (orb.period / scheme.intervals) * (
         np.arange(scheme.intervals)[:, None] + butcher(scheme.degree, "radau")[0][None, :])
     Y = np.hstack([orb.q(t.ravel()) @ system.E.T, orb.qdot(t.ravel()) @ system.E.T])
-    return system, orb, _journal_jacobians(system, Y, scheme.intervals, scheme.degree)
+    return system, orb, journal_jacobians(system, Y, scheme.intervals, scheme.degree)
 
 
 @pytest.mark.parametrize("name, speed", [("sarkar2010", 500.0), ("jeffcott", 809.0)])
@@ -93,7 +93,7 @@ def test_default_floquet_multipliers_match_the_first_order_operators(paper_rotor
     coef = (orb.coefficients @ system.E.T).T
     ops = IntervalOperators(system, orb.period, FLOQUET)
     Y = _journal_states(coef, system.speed, ops.tau)
-    Jf = _journal_jacobians(system, Y, ops.N, ops.d)
+    Jf = journal_jacobians(system, Y, ops.N, ops.d)
     mu_first = np.linalg.eigvals(ops.monodromy(Jf))
     mu_first = mu_first[np.argsort(-np.abs(mu_first))]
     np.testing.assert_allclose(np.abs(orb.floquet_multipliers[:12]), np.abs(mu_first[:12]),
@@ -119,11 +119,11 @@ def test_jacobians_interpolated_from_the_fourier_samples_give_the_same_multiplie
     H = orb.info["harmonics"]
     t = orb.period * np.arange(2 * H + 1) / (2 * H + 1)
     Ys = np.hstack([orb.q(t) @ system.E.T, orb.qdot(t) @ system.E.T])
-    samples = _journal_jacobians(system, Ys, t.size, 1)[:, 0]
+    samples = journal_jacobians(system, Ys, t.size, 1)[:, 0]
     ops = RadauMonodromy(system, orb.period, FLOQUET)
     got = _interpolated_jacobians(samples, system.speed, ops.tau, FLOQUET)
     Y = np.hstack([orb.q(ops.tau) @ system.E.T, orb.qdot(ops.tau) @ system.E.T])
-    ref = _journal_jacobians(system, Y, ops.N, ops.d)
+    ref = journal_jacobians(system, Y, ops.N, ops.d)
     assert got is not None
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
 
