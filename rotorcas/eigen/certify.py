@@ -1,0 +1,149 @@
+"""A proof that the roots Arnoldi did not compute cannot grow: the stability verdict on every
+eigenvalue of ``det(lambda^2 M + lambda D + K) = 0`` from its lowest roots alone.
+
+Shift-invert Arnoldi finds the roots nearest zero; every other root is at least as far out,
+``|lambda| >= R``.  For such a root with vector x, the scalar equation
+``x^H P(lambda) x = 0`` divided by lambda has the real part
+
+    a (m + k_s / |lambda|^2) = -(d_s + k_c b / |lambda|^2),    lambda = a + i b,
+
+with ``m = x^H M x``, ``d_s = x^H D_s x``, ``k_s = x^H K_s x`` (D_s, K_s the symmetric
+parts) and ``k_c = Im(x^H K x)`` from the skew (circulatory) part of K; the gyroscopic and
+any other skew part of D drop out exactly.  Since ``|b| / |lambda|^2 <= 1 / R`` and
+``|k_c| <= x^H W x`` with W the matrix absolute value of ``i K_skew`` (nonzero only at the
+DOFs where K is not symmetric: the cross-coupled bearings), two positive-definiteness tests
+settle every such root at once:
+
+1. ``K_s + (R^2 / 4) M > 0``, so ``m + k_s / |lambda|^2 > 3 m / 4``;
+2. ``D_s - W / R + tau R M > 0`` with ``tau = 3/4 tol``, so
+   ``d_s + k_c b / |lambda|^2 >= -tau R m``,
+
+whence ``a <= (4 / 3) tau R <= tol |lambda|``: no such root's damping ratio is below
+``-tol``, which is the verdict's definition of stable.  The second test is the classic
+balance of bearing damping against cross-coupling (a mode faster than about
+``k_cross / c`` cannot be destabilised by it), made rigorous for every mode at once; on a
+2-DOF rotor with cross-coupling q and damping c it is sharp (see the tests).
+
+Both tests are Cholesky factorisations (banded when the matrices are) of the matrices scaled
+to unit diagonal, with a margin that covers Cholesky's own backward error, so a success is a
+proof up to ARPACK having returned the roots nearest zero.  A failure proves nothing either
+way: the caller then decomposes in full or reports the verdict as unknown.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.sparse.csgraph import connected_components
+
+from .refine import bandwidth
+
+__all__ = ["faster_roots_cannot_grow"]
+
+_EPS = np.finfo(float).eps
+
+
+def faster_roots_cannot_grow(M: np.ndarray, D: np.ndarray, K: np.ndarray, R: float,
+                             tol: float, band: int | None = None) -> bool:
+    """True when every root of ``det(lambda^2 M + lambda D + K) = 0`` with
+    ``|lambda| >= R`` is proven to have ``Re(lambda) <= tol |lambda|`` (see the module);
+    False when the proof does not go through (which proves nothing).
+
+    ``band``: a common bandwidth of M, D and K (every nonzero within it; computed when not
+    given): the tests then work on the band alone.  ``M`` must be exactly symmetric (the
+    reduced mass matrix is); otherwise False.
+
+    Examples
+    --------
+    One journal with damping c and cross-coupling q: its forward root grows once q / c
+    exceeds its frequency (100 rad/s here), and the roots beyond R are proven not to grow
+    exactly when R > q / c.
+
+    >>> import numpy as np
+    >>> M, D = np.eye(2), 10.0 * np.eye(2)
+    >>> K = np.array([[1e4, 5e3], [-5e3, 1e4]])                    # q / c = 500
+    >>> [faster_roots_cannot_grow(M, D, K, R, 1e-9) for R in (501.0, 499.0)]
+    [True, False]
+    """
+    if not (np.isfinite(R) and R > 0):
+        return False
+    band = bandwidth(M, D, K) if band is None else band
+    Wi, Wj, Wv = circulatory_bound(K, band)
+    if Wi.size:
+        band = max(band, int((Wi - Wj).max()))
+    m_low, m_up = _band(M, band)
+    if not all(np.array_equal(a, b) for a, b in zip(m_low, m_up, strict=True)):
+        return False
+    k_low, k_up = _band(K, band)
+    d_low, d_up = _band(D, band)
+    tau = 0.75 * tol
+    n = M.shape[0]
+    stiffness = np.zeros((band + 1, n))
+    damping = np.zeros((band + 1, n))
+    for k in range(band + 1):  # lower band storage: ab[k, j] = A[j + k, j]
+        stiffness[k, : n - k] = 0.5 * (k_low[k] + k_up[k]) + (0.25 * R * R) * m_low[k]
+        damping[k, : n - k] = 0.5 * (d_low[k] + d_up[k]) + (tau * R) * m_low[k]
+    np.subtract.at(damping, (Wi - Wj, Wj), Wv / R)
+    return _positive_definite(stiffness) and _positive_definite(damping)
+
+
+def _band(X: np.ndarray, band: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """The diagonals X[j + k, j] and X[j, j + k], k = 0..band."""
+    return ([np.diagonal(X, -k) for k in range(band + 1)],
+            [np.diagonal(X, k) for k in range(band + 1)])
+
+
+def circulatory_bound(K: np.ndarray, band: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """W >= 0 (real symmetric) with ``|Im(x^H K x)| <= x^H W x`` for every complex x, as its
+    lower triangle (rows, columns, values): the matrix absolute value of the Hermitian
+    ``i (K - K^T) / 2``, block by block (each block a connected set of the DOFs where K is
+    not symmetric, as one bearing's), with its round-off added on the diagonal.  Empty where
+    K is symmetric; ``band`` bounds K's nonzeros."""
+    rows_list = []
+    for k in range(1, band + 1):
+        j = np.flatnonzero(np.diagonal(K, -k) != np.diagonal(K, k))
+        rows_list += [j, j + k]
+    rows = np.unique(np.concatenate(rows_list)) if rows_list else np.zeros(0, dtype=int)
+    empty = np.zeros(0, dtype=int)
+    if rows.size == 0:
+        return empty, empty, np.zeros(0)
+    sub = K[np.ix_(rows, rows)]
+    skew = 0.5 * (sub - sub.T)
+    n_blocks, label = connected_components(skew != 0, directed=False)
+    out_i, out_j, out_v = [], [], []
+    for b in range(n_blocks):
+        pick = np.flatnonzero(label == b)
+        w, V = np.linalg.eigh(1j * skew[np.ix_(pick, pick)])
+        A = (V * np.abs(w)) @ V.conj().T  # real in exact arithmetic
+        # the imaginary round-off (antisymmetric) and eigh's own error, as a diagonal shift
+        slack = np.abs(A.imag).sum(axis=1).max() + 8 * pick.size * _EPS * np.abs(w).max()
+        Wb = 0.5 * (A.real + A.real.T) + slack * np.eye(pick.size)
+        ii, jj = np.tril_indices(pick.size)
+        gi, gj = rows[pick][ii], rows[pick][jj]
+        swap = gi < gj  # the lower triangle in the global numbering
+        gi, gj = np.where(swap, gj, gi), np.where(swap, gi, gj)
+        out_i.append(gi)
+        out_j.append(gj)
+        out_v.append(Wb[ii, jj])
+    return np.concatenate(out_i), np.concatenate(out_j), np.concatenate(out_v)
+
+
+def _positive_definite(ab: np.ndarray) -> bool:
+    """The symmetric matrix with lower band ``ab`` (ab[k, j] = A[j + k, j]) proven positive
+    definite: the Cholesky factorisation (LAPACK pbtrf) of A scaled to unit diagonal, less a
+    margin of 2 n (n + 1) eps that exceeds the factorisation's backward error
+    (|E| <= gamma_(n+1) |L| |L^T|, whose entries are at most about 1 here), so a success
+    means the scaled A itself is positive definite.  ``ab`` is overwritten."""
+    n = ab.shape[1]
+    if n == 0:
+        return True
+    d = ab[0]
+    if not (np.all(np.isfinite(ab)) and np.all(d > 0)):
+        return False
+    s = 1.0 / np.sqrt(d)
+    for k in range(1, ab.shape[0]):
+        ab[k, : n - k] *= s[k:] * s[: n - k]
+    ab[0] = 1.0 - 2.0 * n * (n + 1) * _EPS
+    pbtrf = sla.get_lapack_funcs("pbtrf", dtype=float)
+    _, info = pbtrf(ab, lower=1, overwrite_ab=True)
+    return bool(info == 0)
