@@ -67,8 +67,11 @@ class Campbell(Result):
         Every speed where a branch's damping ratio crosses zero (losing or regaining
         stability), refined by Brent's method on the branch's damping.
     stable : tuple of (bool or None)
-        The verdict at each speed on every eigenvalue (real roots included), None where only
-        the lowest modes were computed.
+        The verdict at each speed on every eigenvalue (real roots included).  From 64
+        reduced DOFs the lowest roots come from Arnoldi, and the others are proven not to
+        grow (:func:`~rotorcas.eigen.certify.faster_roots_cannot_grow`: the bearings'
+        damping outweighs their cross-coupling at those frequencies); where that proof
+        fails, every eigenvalue is computed below 150 DOFs, and the verdict is None above.
     """
 
     speeds: np.ndarray
@@ -139,7 +142,7 @@ def _campbell(rotor: Rotor, speeds: np.ndarray, n_modes: int, order: float,
     freqs, zetas, ratios, logdec, stable, lams, vecs = [], [], [], [], [], [], []
     prev = None
     for s in speeds:
-        m, vec = _modal_vectors(rotor, s, None, pool, SPARSE_FROM)
+        m, vec = _grid_modes(rotor, s, pool)
         if prev is None:
             idx = np.arange(min(n_modes, m.frequencies.size))
         else:
@@ -166,6 +169,25 @@ def _campbell(rotor: Rotor, speeds: np.ndarray, n_modes: int, order: float,
         stats.update(iterated=branch.iterated, fallbacks=branch.fallbacks)
     return Campbell(speeds, F, Zt, whirl, R, tuple(crit), np.array(logdec), tuple(onset),
                     tuple(stable))
+
+
+#: from this many reduced DOFs the Campbell grid takes its modes from shift-invert Arnoldi
+#: and its verdict from :func:`~rotorcas.eigen.certify.faster_roots_cannot_grow` (below,
+#: one dense decomposition costs less than Arnoldi)
+ARNOLDI_FROM = 64
+
+
+def _grid_modes(rotor: Rotor, speed: float, pool: int) -> tuple[Modes, np.ndarray]:
+    """The lowest ``pool`` modes at a grid speed, with the verdict on every eigenvalue:
+    from :data:`ARNOLDI_FROM` reduced DOFs by Arnoldi and the proof that the roots it did
+    not find cannot grow; where that proof fails on a model below :data:`SPARSE_FROM` DOFs,
+    from the full decomposition after all (above, the verdict is then None, as
+    :func:`~rotorcas.modal` gives it)."""
+    eq = _equilibrium(rotor, speed)
+    m, vec = _modal_vectors(rotor, speed, eq, pool, ARNOLDI_FROM)
+    if m.stable is None and m.all_eigenvalues is None and vec.shape[0] < SPARSE_FROM:
+        m, vec = _modal_vectors(rotor, speed, eq, pool, SPARSE_FROM)
+    return m, vec
 
 
 def _damping(lam: complex) -> float:

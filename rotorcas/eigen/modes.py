@@ -20,6 +20,8 @@ from ..errors import ModelError
 from ..model.assembly import Model
 from ..model.rotor import Rotor
 from ..results import Result
+from .certify import faster_roots_cannot_grow
+from .refine import bandwidth
 from .roots import _inverse, _oscillatory, _solve_all, _solve_sparse
 
 __all__ = ["STABILITY_TOL", "Modes", "linear_system", "lowest_modes", "modal",
@@ -97,6 +99,12 @@ class Modes(Result):
         Round-off bound on each of ``all_eigenvalues``, 1/s.  Without rigid-body modes the
         roots are found as mu = 1/lambda, so the slow modes are exact to round-off whatever
         the stiffest part of the model, and a stiff mode's bound grows as ``|lambda|^2``.
+    lowest_verdict : bool or None
+        When only the lowest roots were computed (``all_eigenvalues`` None): False if one of
+        them grows; True if none does and every root not computed (all farther from zero)
+        is proven not to grow by
+        :func:`~rotorcas.eigen.certify.faster_roots_cannot_grow` (from the roots asked, or
+        twice or four times as many); None when that proof does not go through.
     """
 
     speed: float
@@ -111,15 +119,17 @@ class Modes(Result):
     all_eigenvalues: np.ndarray | None = None
     rigid_body_modes: int = 0
     eigenvalue_bounds: np.ndarray | None = None
+    lowest_verdict: bool | None = None
 
     @property
     def stable(self) -> bool | None:
         """True when no root grows: Re(lambda) <= 1e-9 |lambda| + its round-off bound for
-        every eigenvalue, real ones (a static divergence) included; None (unknown) when only
-        the lowest modes were computed (``n_modes`` on a large model: ask ``n_modes=None``
-        for a verdict)."""
+        every eigenvalue, real ones (a static divergence) included.  When only the lowest
+        modes were computed (``n_modes`` on a large model) the verdict on those and a proof
+        for the rest (``lowest_verdict``), None (unknown) where the proof does not go
+        through: ask ``n_modes=None`` for a verdict from every eigenvalue."""
         if self.all_eigenvalues is None:
-            return None
+            return self.lowest_verdict
         lam = self.all_eigenvalues
         bound = 0.0 if self.eigenvalue_bounds is None else self.eigenvalue_bounds
         return bool(np.all(lam.real <= STABILITY_TOL * np.abs(lam) + bound))
@@ -204,8 +214,10 @@ def modal(
         Use these bearing coefficients instead of solving the static problem.
     n_modes : int, optional
         Keep only the lowest ``n_modes`` oscillatory modes.  On a large model (150 reduced
-        DOFs or more) they are then found by shift-invert Arnoldi and ``stable`` is None;
-        without ``n_modes`` every eigenvalue is computed and judged.
+        DOFs or more) they are then found by shift-invert Arnoldi, and ``stable`` judges
+        the roots found and proves the rest cannot grow (the bearings' damping outweighs
+        their cross-coupling at those speeds of vibration), or is None where that proof
+        fails; without ``n_modes`` every eigenvalue is computed and judged.
     units : {"rad/s", "rpm", "Hz"}
         Units of ``speed`` (or give a string such as "4775rpm"); results are in rad/s.
 
@@ -236,7 +248,8 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
     """The lowest ``n_modes`` oscillatory modes from the inverse form alone (mu = 1/lambda,
     the form that resolves the slow roots: the same roots as :func:`modal` takes for them),
     one dense eigen decomposition instead of two (from :data:`SPARSE_FROM` reduced DOFs
-    shift-invert Arnoldi, as :func:`modal`); ``stable`` is then None.  For locating a
+    shift-invert Arnoldi, as :func:`modal`); ``stable`` is then None (on the Arnoldi path
+    as :func:`modal` gives it).  For locating a
     tracked branch's crossing between Campbell grid speeds, where only its frequency,
     damping and shape are needed.  Falls back to :func:`modal` with a rigid-body mode or a
     singular stiffness."""
@@ -252,7 +265,8 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
     if Mr.shape[0] < SPARSE_FROM and _rigid_body_count(model, equilibrium) == 0:
         inverse = _inverse(Mr, Dr, Kr)
     if inverse is None:
-        return _modal(rotor, speed, equilibrium, n_modes, SPARSE_FROM)
+        return _modal_vectors(rotor, speed, equilibrium, n_modes, SPARSE_FROM,
+                              verdict=False)[0]
     lam, vec = _oscillatory(inverse[0], inverse[1])
     lam, vec = lam[:n_modes], vec[:, :n_modes]
     return _modes(model, speed, lam, np.asarray(T @ vec).T)
@@ -264,8 +278,9 @@ def _modal(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
 
 
 def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
-                   sparse_from: int) -> tuple[Modes, np.ndarray]:
-    """:func:`modal`'s modes and their vectors in the reduced coordinates (columns)."""
+                   sparse_from: int, verdict: bool = True) -> tuple[Modes, np.ndarray]:
+    """:func:`modal`'s modes and their vectors in the reduced coordinates (columns);
+    ``verdict=False``: on the Arnoldi path no stability proof (``stable`` None)."""
     model = rotor.model if isinstance(rotor, Rotor) else rotor
     if model.bearings and equilibrium is None:
         if not isinstance(rotor, Rotor):
@@ -275,13 +290,14 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
         equilibrium = static(rotor, speed=speed)
     model, Mr, Dr, Kr, T = linear_system(rotor, speed, equilibrium)
     n_rigid = _rigid_body_count(model, equilibrium)
-    found = None
+    found = bounds = judged = None
     n = Mr.shape[0]
     if n_modes is not None and n >= sparse_from and 4 * n_modes < n and n_rigid == 0:
         found = _solve_sparse(Mr, Dr, Kr, n_modes)
-    bounds = None
+        if found is not None and verdict:
+            judged = _arnoldi_verdict(Mr, Dr, Kr, found[2], n_modes, linear_band(model))
     if found is not None:
-        lam, vec = found
+        lam, vec, _ = found
         everything = None
     else:
         everything, vec_all, bounds = _solve_all(Mr, Dr, Kr, n_rigid, n_modes)
@@ -289,7 +305,65 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
     if n_modes is not None:
         lam, vec = lam[:n_modes], vec[:, :n_modes]
     shapes = np.asarray(T @ vec).T
-    return _modes(model, speed, lam, shapes, everything, n_rigid, bounds), vec
+    return _modes(model, speed, lam, shapes, everything, n_rigid, bounds, judged), vec
+
+
+def _arnoldi_verdict(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, near: np.ndarray,
+                     n_modes: int, band: int) -> bool | None:
+    """:func:`_lowest_verdict` from Arnoldi's roots for ``n_modes``; where the proof fails,
+    from twice and four times as many roots (a larger radius), while they are fewer than a
+    quarter of the DOFs."""
+    verdict = _lowest_verdict(Mr, Dr, Kr, near, band)
+    ask = n_modes
+    for _ in range(_MORE_ROOTS):
+        ask *= 2
+        if verdict is not None or 4 * ask >= Mr.shape[0]:
+            break
+        more = _solve_sparse(Mr, Dr, Kr, ask)
+        if more is None:
+            break
+        verdict = _lowest_verdict(Mr, Dr, Kr, more[2], band)
+    return verdict
+
+
+#: ARPACK's relative tolerance on mu = 1/lambda, the round-off bound of the roots it finds
+_ARNOLDI_BOUND = 1e-12
+#: where the proof fails for the roots asked, Arnoldi is asked for twice and four times as
+#: many (their radius is then larger) before the verdict is left unknown
+_MORE_ROOTS = 2
+
+
+def _lowest_verdict(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, near: np.ndarray,
+                    band: int | None = None) -> bool | None:
+    """The verdict from the roots nearest zero (every one Arnoldi found): False if one of
+    them grows, True if none does and the others, all at least as far from zero as the
+    farthest found, are proven not to grow; None otherwise."""
+    mag = np.abs(near)
+    if np.any(near.real > (STABILITY_TOL + _ARNOLDI_BOUND) * mag):
+        return False
+    proven = faster_roots_cannot_grow(Mr, Dr, Kr, float(mag.max()), STABILITY_TOL, band)
+    return True if proven else None
+
+
+def linear_band(model: Model) -> int:
+    """A common bandwidth of the reduced M, C + Omega G and K of :func:`linear_system` at
+    every speed and equilibrium (the films' blocks included), once per model."""
+    from .._cache import cached_for
+    from ..dynamics.system import system_builder
+
+    def build() -> int:
+        b = system_builder(model, "linear")
+        mats = [np.asarray(x) for x in (b.M, b.K, b.C, b.G)]
+        if model.bearings:
+            E = np.asarray(b.E)
+            films = np.zeros_like(mats[0])
+            for j in range(len(model.bearings)):
+                Ej = np.abs(E[2 * j : 2 * j + 2]) != 0
+                films = films + (Ej.T.astype(float) @ np.ones((2, 2)) @ Ej.astype(float))
+            mats.append(films)
+        return bandwidth(*mats)
+
+    return int(cached_for(model, "linear_band", build))
 
 
 def _rigid_body_count(model: Model, equilibrium: Any) -> int:
@@ -305,7 +379,7 @@ def _rigid_body_count(model: Model, equilibrium: Any) -> int:
 
 def _modes(model: Model, speed: float, lam: np.ndarray, shapes: np.ndarray,
            everything: np.ndarray | None = None, n_rigid: int = 0,
-           bounds: np.ndarray | None = None) -> Modes:
+           bounds: np.ndarray | None = None, verdict: bool | None = None) -> Modes:
     Y, Z = shapes[:, 0::4], shapes[:, 1::4]
     trans = np.concatenate([Y, Z], axis=1)
     big = np.argmax(np.abs(trans), axis=1) if trans.size else np.zeros(0, dtype=int)
@@ -329,4 +403,5 @@ def _modes(model: Model, speed: float, lam: np.ndarray, shapes: np.ndarray,
         all_eigenvalues=everything,
         rigid_body_modes=n_rigid,
         eigenvalue_bounds=bounds,
+        lowest_verdict=verdict,
     )

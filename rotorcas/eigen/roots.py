@@ -4,6 +4,8 @@ the lowest roots by shift-invert Arnoldi: the solvers behind :func:`rotorcas.mod
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
@@ -253,13 +255,33 @@ def _oscillatory(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return lam[order], vec[:, order]
 
 
+class _Operator(spla.LinearOperator):
+    """A LinearOperator whose ``matvec`` is the given function itself: ARPACK's vectors
+    go to it as they come, without the generic shape checks and reshaping around every
+    product (a fifth of a small model's Arnoldi time)."""
+
+    def __init__(self, matvec: Callable[[np.ndarray], np.ndarray], n: int) -> None:
+        super().__init__(np.dtype(float), (n, n))
+        self.matvec = matvec  # type: ignore[method-assign]
+
+    def _matvec(self, x: np.ndarray) -> np.ndarray:
+        return self.matvec(np.ravel(x))
+
+
+#: up to this many reduced DOFs Arnoldi applies the inverse first-order operator as one
+#: dense matrix (formed from the sparse LU of K): cheaper than a solve at every step
+DENSE_OPERATOR_UP_TO = 128
+
+
 def _solve_sparse(
     Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_modes: int
-) -> tuple[np.ndarray, np.ndarray] | None:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The lowest modes by Arnoldi on the inverse first-order form (the largest mu = 1/lambda
     of A^-1 = [[-K^-1 D, -K^-1 M], [I, 0]], the same operator as shift-invert about 0),
     applied through a sparse LU of K; None if K cannot be factorised (a rigid-body mode:
-    then the dense solver is used).
+    then the dense solver is used).  Returns the oscillatory roots (ascending in Im), their
+    vectors and every root Arnoldi found (real ones and both members of each pair): all the
+    roots nearer zero than the farthest of them.
 
     The state is [q, lambda q / w0] with w0 ~ the slowest |lambda| (the Rayleigh quotient of
     K's deflection under M's inertia load): unscaled, the q half of a slow mode's Krylov
@@ -274,23 +296,43 @@ def _solve_sparse(
     w0 = float(np.sqrt(abs(u @ Kr @ u) / max(abs(u @ Mr @ u), 1e-300)))
     if not (np.isfinite(w0) and w0 > 0):
         w0 = 1.0
-    Ms, Ds = sp.csr_matrix(Mr), sp.csr_matrix(Dr)
+    # [D, w0 M] [q; p] = D q + M (w0 p): one product and one solve per step (ARPACK calls
+    # this some 70 times, so its overhead is much of a small model's cost)
+    DM = np.hstack([Dr, w0 * Mr])
+    if n <= DENSE_OPERATOR_UP_TO:
+        # the operator itself, dense: one matrix-vector product per step
+        A = np.zeros((2 * n, 2 * n))
+        A[:n] = lu.solve(DM)
+        np.negative(A[:n], out=A[:n])
+        A[n:, :n] = np.eye(n) / w0
+        op = _Operator(A.dot, 2 * n)
+    else:
+        DMs, solve = sp.csr_matrix(DM), lu.solve
 
-    def matvec(x: np.ndarray) -> np.ndarray:
-        x = np.ravel(x)
-        q, p = x[:n], x[n:] * w0
-        return np.concatenate([-lu.solve(Ds @ q + Ms @ p), q / w0])
+        def matvec(x: np.ndarray) -> np.ndarray:
+            out = np.empty(2 * n)
+            out[:n] = solve(DMs @ x)
+            np.negative(out[:n], out=out[:n])
+            np.multiply(x[:n], 1.0 / w0, out=out[n:])
+            return out
 
-    op = spla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
-    k = min(2 * n_modes + 8, 2 * n - 2)
+        op = _Operator(matvec, 2 * n)
     # a fixed start (ARPACK's own is random): the same modes, to the bit, on every call
     v0 = np.random.default_rng(0).standard_normal(2 * n)
-    try:
-        mu, vec = spla.eigs(op, k=k, which="LM", tol=1e-12, v0=v0)
-    except (RuntimeError, spla.ArpackError):
-        return None
-    ok = np.abs(mu) > 0
-    lam, vec = _oscillatory(1.0 / mu[ok], vec[n:, ok])
-    if lam.size < n_modes:
-        return None
-    return lam, vec
+    # the two roots of each of n_modes pairs and one spare pair (ARPACK's cost grows fast
+    # with the roots asked); should overdamped roots leave fewer than n_modes pairs among
+    # them, once more with room for those and 6 more
+    extra = 2
+    for _ in range(2):
+        k = min(2 * n_modes + extra, 2 * n - 2)
+        try:
+            mu, vecs = spla.eigs(op, k=k, which="LM", tol=1e-12, v0=v0)
+        except (RuntimeError, spla.ArpackError):
+            return None
+        ok = np.abs(mu) > 0
+        found = 1.0 / mu[ok]
+        lam, vec = _oscillatory(found, vecs[n:, ok])
+        if lam.size >= n_modes:
+            return lam, vec, found
+        extra = 2 * n_modes + extra - 2 * lam.size + 6
+    return None
