@@ -8,11 +8,11 @@ side as a check that the two solve the same problem.  Times are taken side by si
 run (best of ``--repeat``, each on freshly built rotors; ``--clock cpu`` for CPU time),
 BLAS pinned to one thread.
 
-The two do not do the same work at every mesh: below 150 reduced DOFs (6 and 24 elements
-here) rotorcas computes every eigenvalue at every speed for its stability verdict, one dense
-decomposition of the 2n x 2n inverse first-order form per speed (at 24 elements that alone
-is ~8 ms a speed); ROSS, and rotorcas from 150 DOFs (48 elements), find only the lowest modes
-by Arnoldi.
+rotorcas does more at every speed: a stability verdict on every eigenvalue.  At 6 elements
+(28 DOFs) from one dense decomposition of the 2n x 2n inverse first-order form; from 64 DOFs
+(24 and 48 elements) from the lowest roots by Arnoldi and the proof that the others cannot
+grow (rotorcas.eigen.certify), which holds here at every speed.  ROSS finds the lowest modes
+by Arnoldi, with no verdict.
 
 Skipped, with a message, when ROSS is not installed
 (``pip install ross-rotordynamics==2.3.0 "plotly<6"``).
@@ -79,7 +79,8 @@ def main() -> int:
                      f"{Path(rc.__file__).parent}; {SPEEDS.size} speeds 0-1000 rad/s, "
                      f"{N_MODES} modes, {args.clock} time, best of {args.repeat}\n")
     sys.stdout.write(f"{'elements':>8} {'DOFs rc':>8} {'ROSS (s)':>9} {'rotorcas (s)':>12} "
-                     f"{'ratio':>7}   lowest 3 frequencies at 1000 rad/s (ROSS | rotorcas)\n")
+                     f"{'ratio':>7} {'verdicts':>8}   lowest 3 frequencies at 1000 rad/s "
+                     "(ROSS | rotorcas)\n")
     ratios = []
     for n in ELEMENTS:
         s = spec(n)
@@ -95,8 +96,10 @@ def main() -> int:
         f_rs = np.sort(np.asarray(camp_rs.wd)[-1])[:3]
         f_rc = np.sort(camp_rc.frequencies[-1])[:3]
         ratios.append(t_rs / t_rc)
+        # rotorcas's stability verdicts (on every eigenvalue) known at how many speeds
+        known = f"{sum(v is not None for v in camp_rc.stable)}/{SPEEDS.size}"
         sys.stdout.write(f"{n:>8d} {r_rc.model.T.shape[1]:>8d} {t_rs:>9.3f} {t_rc:>12.3f} "
-                         f"{t_rs / t_rc:>6.2f}x   "
+                         f"{t_rs / t_rc:>6.2f}x {known:>8}   "
                          + " ".join(f"{f:.2f}" for f in f_rs) + " | "
                          + " ".join(f"{f:.2f}" for f in f_rc) + "\n")
     sys.stdout.write(f"ROSS / rotorcas: {', '.join(f'{r:.2f}x' for r in ratios)} "

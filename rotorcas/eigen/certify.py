@@ -24,10 +24,17 @@ balance of bearing damping against cross-coupling (a mode faster than about
 ``k_cross / c`` cannot be destabilised by it), made rigorous for every mode at once; on a
 2-DOF rotor with cross-coupling q and damping c it is sharp (see the tests).
 
-Both tests are Cholesky factorisations (banded when the matrices are) of the matrices scaled
-to unit diagonal, with a margin that covers Cholesky's own backward error, so a success is a
-proof up to ARPACK having returned the roots nearest zero.  A failure proves nothing either
-way: the caller then decomposes in full or reports the verdict as unknown.
+Both tests (and M > 0, which the argument needs) are Cholesky factorisations, banded, of the
+matrices scaled to unit diagonal, less the rounding of forming them and a margin over
+Cholesky's own backward error: a success is a proof about the roots beyond R.
+
+What it rests on is that every root nearer zero than R was found: the caller's R is the
+farthest of the roots shift-invert Arnoldi returned, and Arnoldi (like every lowest-modes
+solver) finds all the roots nearest zero unless its start vector is orthogonal to one of
+them to within its tolerance, which a contrived model can arrange (a review built one by
+rotating a model against the fixed start vector) but no assembled rotor does.  A failure
+proves nothing either way: the caller then decomposes in full or reports the verdict as
+unknown.
 """
 
 from __future__ import annotations
@@ -49,9 +56,10 @@ def faster_roots_cannot_grow(M: np.ndarray, D: np.ndarray, K: np.ndarray, R: flo
     ``|lambda| >= R`` is proven to have ``Re(lambda) <= tol |lambda|`` (see the module);
     False when the proof does not go through (which proves nothing).
 
-    ``band``: a common bandwidth of M, D and K (every nonzero within it; computed when not
-    given): the tests then work on the band alone.  ``M`` must be exactly symmetric (the
-    reduced mass matrix is); otherwise False.
+    ``band``: a common bandwidth of M, D and K (every nonzero within it, which is trusted;
+    computed when not given): the tests then work on the band alone.  ``M`` must be exactly
+    symmetric and positive definite (the reduced mass matrix is); otherwise False.  ``tol``
+    must be >= 0 (ValueError otherwise).
 
     Examples
     --------
@@ -65,9 +73,14 @@ def faster_roots_cannot_grow(M: np.ndarray, D: np.ndarray, K: np.ndarray, R: flo
     >>> [faster_roots_cannot_grow(M, D, K, R, 1e-9) for R in (501.0, 499.0)]
     [True, False]
     """
+    if not (np.isfinite(tol) and tol >= 0):
+        raise ValueError(f"tol must be a finite number >= 0, not {tol!r}")
+    n = M.shape[0]
+    if n == 0:
+        return True
     if not (np.isfinite(R) and R > 0):
         return False
-    band = bandwidth(M, D, K) if band is None else band
+    band = min(bandwidth(M, D, K) if band is None else band, n - 1)
     Wi, Wj, Wv = circulatory_bound(K, band)
     if Wi.size:
         band = max(band, int((Wi - Wj).max()))
@@ -77,14 +90,35 @@ def faster_roots_cannot_grow(M: np.ndarray, D: np.ndarray, K: np.ndarray, R: flo
     k_low, k_up = _band(K, band)
     d_low, d_up = _band(D, band)
     tau = 0.75 * tol
-    n = M.shape[0]
-    stiffness = np.zeros((band + 1, n))
-    damping = np.zeros((band + 1, n))
+    mass = np.zeros((band + 1, n))
+    stiffness, stiffness_abs = np.zeros((band + 1, n)), np.zeros((band + 1, n))
+    damping, damping_abs = np.zeros((band + 1, n)), np.zeros((band + 1, n))
     for k in range(band + 1):  # lower band storage: ab[k, j] = A[j + k, j]
+        mass[k, : n - k] = m_low[k]
         stiffness[k, : n - k] = 0.5 * (k_low[k] + k_up[k]) + (0.25 * R * R) * m_low[k]
+        stiffness_abs[k, : n - k] = (0.5 * (np.abs(k_low[k]) + np.abs(k_up[k]))
+                                     + (0.25 * R * R) * np.abs(m_low[k]))
         damping[k, : n - k] = 0.5 * (d_low[k] + d_up[k]) + (tau * R) * m_low[k]
+        damping_abs[k, : n - k] = (0.5 * (np.abs(d_low[k]) + np.abs(d_up[k]))
+                                   + (tau * R) * np.abs(m_low[k]))
     np.subtract.at(damping, (Wi - Wj, Wj), Wv / R)
-    return _positive_definite(stiffness) and _positive_definite(damping)
+    np.add.at(damping_abs, (Wi - Wj, Wj), np.abs(Wv) / R)
+    # the rounding of forming the two matrices (a few eps of each entry's terms), taken off
+    # the diagonal row by row: what is left positive definite bounds the exact matrix too
+    stiffness[0] -= 4 * _EPS * _row_sums(stiffness_abs)
+    damping[0] -= 4 * _EPS * _row_sums(damping_abs)
+    return (_positive_definite(mass) and _positive_definite(stiffness)
+            and _positive_definite(damping))
+
+
+def _row_sums(ab: np.ndarray) -> np.ndarray:
+    """Row sums of the symmetric matrix with lower band ``ab`` (ab[k, j] = A[j + k, j])."""
+    n = ab.shape[1]
+    out = ab[0].copy()
+    for k in range(1, ab.shape[0]):
+        out[k:] += ab[k, : n - k]
+        out[: n - k] += ab[k, : n - k]
+    return out
 
 
 def _band(X: np.ndarray, band: int) -> tuple[list[np.ndarray], list[np.ndarray]]:

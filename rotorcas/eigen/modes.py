@@ -101,8 +101,8 @@ class Modes(Result):
         the stiffest part of the model, and a stiff mode's bound grows as ``|lambda|^2``.
     lowest_verdict : bool or None
         When only the lowest roots were computed (``all_eigenvalues`` None): False if one of
-        them grows; True if none does and every root not computed (all farther from zero)
-        is proven not to grow by
+        them grows; True if none does and every root not computed (all farther from zero,
+        as Arnoldi finds the roots nearest zero) is proven not to grow by
         :func:`~rotorcas.eigen.certify.faster_roots_cannot_grow` (from the roots asked, or
         twice or four times as many); None when that proof does not go through.
     """
@@ -341,7 +341,9 @@ def _lowest_verdict(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, near: np.nda
     mag = np.abs(near)
     if np.any(near.real > (STABILITY_TOL + _ARNOLDI_BOUND) * mag):
         return False
-    proven = faster_roots_cannot_grow(Mr, Dr, Kr, float(mag.max()), STABILITY_TOL, band)
+    # the farthest root found is known to ARPACK's tolerance: the proof from just inside it
+    R = float(mag.max()) * (1.0 - 100 * _ARNOLDI_BOUND)
+    proven = faster_roots_cannot_grow(Mr, Dr, Kr, R, STABILITY_TOL, band)
     return True if proven else None
 
 

@@ -194,3 +194,20 @@ def test_campbell_falls_back_to_every_eigenvalue_where_the_proof_fails():
     camp = rc.campbell(rotor, speeds, n_modes=4)
     assert None not in camp.stable
     assert list(camp.stable) == [rc.modal(rotor, v).stable for v in speeds]
+
+
+def test_bad_input_is_refused_or_proves_nothing():
+    """A negative tol is an error; an indefinite mass (m = x^H M x < 0 breaks the argument:
+    M = [-1], D = [1], K = [1] has the growing root 1.618) or a non-symmetric one proves
+    nothing; an empty model has no root to grow."""
+    with pytest.raises(ValueError, match="tol"):
+        faster_roots_cannot_grow(np.eye(2), np.eye(2), np.eye(2), 1.0, -0.5)
+    assert not faster_roots_cannot_grow(-np.eye(1), np.eye(1), np.eye(1), 1.0, STABILITY_TOL)
+    M = np.diag([1.0, -1e-3])
+    assert not faster_roots_cannot_grow(M, np.eye(2), 10.0 * np.eye(2), 3.0, STABILITY_TOL)
+    M = np.array([[1.0, 0.1], [0.0, 1.0]])
+    assert not faster_roots_cannot_grow(M, np.eye(2), np.eye(2), 1.0, STABILITY_TOL)
+    empty = np.zeros((0, 0))
+    assert faster_roots_cannot_grow(empty, empty, empty, 1.0, STABILITY_TOL)
+    # a band beyond the matrix is clipped to it
+    assert faster_roots_cannot_grow(*journal(1e2), 20.0, STABILITY_TOL, band=5)
