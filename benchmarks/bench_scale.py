@@ -17,8 +17,10 @@ each mesh the script prints the wall time of, as a user calls them:
 Then, on the paper's example, simulate(t_end=2, dt=5e-5, newmark, film) / periodic_orbit
 (speed=500) and the cold static solve.  BLAS threads are pinned to 1 (threadpoolctl).
 
-Timings are wall time (best of 3 where cheap; on the paper example best of 20 periodic orbits
-and of 2 transients); ``--clock cpu`` measures the process's CPU
+Timings are wall time (best of 3 where cheap; the periodic orbits best of 3 per mesh and
+of 4 more rounds across the three meshes, so that a slow phase of a shared machine cannot fall
+on one mesh alone; on the paper example best of 3 alternating rounds of 10 periodic orbits and
+one transient); ``--clock cpu`` measures the process's CPU
 time instead (BLAS is pinned to one thread, so on a quiet machine the two agree; on a busy
 shared machine CPU time is the steadier figure).
 
@@ -133,11 +135,15 @@ def paper(quick: bool) -> None:
     rc.static(rotor, speed=500.0)
     cold = best(lambda: rc.static(rotor, speed=500.0), 10)[1]
     rc.periodic_orbit(rotor, speed=500.0)
-    _, t_orb = best(lambda: rc.periodic_orbit(rotor, speed=500.0), 20)
     t_end = 0.5 if quick else 2.0
-    # best of two for the transient too: on a shared machine both sides are best-of
-    _, t_sim = best(lambda: rc.simulate(rotor, speed=500.0, t_end=t_end, dt=5e-5,
-                                        method="newmark", nonlinearity="film"), 2)
+    # alternating rounds (10 orbits, then one transient), best of each: on a shared
+    # machine both sides then meet the same slow and fast phases
+    t_orb = t_sim = float("inf")
+    for _ in range(3):
+        t_orb = min(t_orb, best(lambda: rc.periodic_orbit(rotor, speed=500.0), 10)[1])
+        t_sim = min(t_sim, best(lambda: rc.simulate(rotor, speed=500.0, t_end=t_end, dt=5e-5,
+                                                    method="newmark", nonlinearity="film"),
+                                1)[1])
     t_sim *= 2.0 / t_end
     print("\npaper example (problems/sarkar2010.toml), as a user calls them")
     print(f"  static, cold                              {cold * 1e3:9.2f} ms")
@@ -161,7 +167,16 @@ def main() -> None:
         paper(args.quick)
         return
     base = rc.load_problem(TRAIN).rotor
-    results = [measure(remesh(base, h), args.quick) for h in ELEMENT_LENGTHS]
+    rotors = [remesh(base, h) for h in ELEMENT_LENGTHS]
+    results = [measure(r, args.quick) for r in rotors]
+    # the rows whose growth is a goal, again in rounds across the meshes (best of all): a
+    # slow phase of the shared machine then cannot fall on one mesh alone
+    for _ in range(2 if args.quick else 4):
+        for rotor, r in zip(rotors, results, strict=True):
+            r["periodic"] = min(r["periodic"], best(
+                lambda rotor=rotor: rc.periodic_orbit(rotor, speed=SPEED, floquet=False))[1])
+            r["periodic+floquet"] = min(r["periodic+floquet"], best(
+                lambda rotor=rotor: rc.periodic_orbit(rotor, speed=SPEED))[1])
     print("benchmark machine problems/industrial_train.toml at three meshes "
           "(speed 400 rad/s, film model)")
     print("Newmark: 40 000 steps of 5e-5 s estimated as setup + 40 000 x the per-step cost "

@@ -20,6 +20,7 @@ same discretisation, so they agree with its dense eigenvalues to the Arnoldi tol
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..dynamics.banded import BandedLU
@@ -105,6 +106,12 @@ class SparseMonodromy:
         self._a_q = self._keep + float(np.real(self._wV @ bu))
         self._c_q = self._wV * su
         self._c_v = self._wV
+        # the end state's linear part in three operations per interval: the start state
+        # scaled row-wise (a_q on q, keep on v) plus Re([c_q; c_v] y2)
+        self._c_qv = np.array([self._c_q, self._c_v])
+        self._lin = np.concatenate([np.full(n, self._a_q), np.full(n, self._keep)])[:, None]
+        # K acting on q and M on v as one product
+        self._KM = sp.block_diag([self.Ksp, self.Msp], format="csr")
         self.cols = cols
         # the journal-force columns Q = L0^-1 (h a kron Bf), Bf f = (0, M^-1 E^T f): the mixed
         # right-hand side of shift i for the force f at stage j is h (V^-1 a)_ij E^T e_f, so
@@ -144,26 +151,27 @@ class SparseMonodromy:
         x = x.reshape(2 * self.n, -1)
         n, cols, nb2 = self.n, self.cols, self.nb2
         uniq = self._unique
-        a_q, c_q, c_v = self._a_q, self._c_q, self._c_v
         jq, jsq, jv = self._jq, self._jsq, self._jv
         m = x.shape[1]
         u = len(uniq)
         bu, bsu = self._bu, self._bsu
         stacked = self._stacked
+        KM, c_qv, lin = self._KM, self._c_qv, self._lin
         for k in range(self.N):
-            Kx, Mx = self.Ksp @ x[:n], self.Msp @ x[n:]
-            rhs = bu[:, None, None] * Mx[None] - bsu[:, None, None] * Kx[None]
+            KxMx = KM @ x
+            rhs = bu[:, None, None] * KxMx[None, n:] - bsu[:, None, None] * KxMx[None, :n]
             y2 = stacked.solve(rhs.reshape(u * n, m)).reshape(u, n, m)
-            x1 = x[:n]
             Yj = y2[:, cols].reshape(u, -1)  # (u, nb2 m)
             stages = np.empty((self.d, 2, nb2 * m))
-            stages[:, 0] = np.outer(jq, x1[cols].ravel()) + (jsq @ Yj).real
+            stages[:, 0] = np.outer(jq, x[cols].ravel()) + (jsq @ Yj).real
             stages[:, 1] = (jv @ Yj).real
-            dF = self.W[k] @ stages.reshape(-1, m)
-            xn = self.Phi_F @ dF
-            flat = y2.reshape(u, -1)
-            xn[:n] += a_q * x1 + (c_q @ flat).real.reshape(n, m)
-            xn[n:] += self._keep * x[n:] + (c_v @ flat).real.reshape(n, m)
+            linear = (c_qv @ y2.reshape(u, -1)).real.reshape(2 * n, m)
+            # the real products last: numpy's complex matrix products (its OpenBLAS zgemm)
+            # leave the CPU in a state that makes the next LAPACK call of scipy's OpenBLAS,
+            # the banded solve, some 8 times slower; a real product clears it
+            xn = self.Phi_F @ (self.W[k] @ stages.reshape(-1, m))
+            xn += lin * x
+            xn += linear
             x = xn
         self.matvecs += 1
         return x.ravel() if vec else x
