@@ -36,7 +36,8 @@ class ModesPresenter(Presenter):
     units: ClassVar[dict[str, str]] = {"speed": "rad/s"}
 
     def summary(self, m: Modes) -> dict[str, Any]:
-        return {"speed_rad_s": m.speed, "modes": [
+        return {"speed_rad_s": m.speed, "stable": m.stable, "stability_from": verdict_basis(m),
+                "modes": [
             {"frequency_rad_s": float(f), "damping_ratio": float(z), "whirl": w}
             for f, z, w in zip(m.frequencies, m.damping_ratios, m.whirl, strict=True)]}
 
@@ -57,10 +58,22 @@ class ModesPresenter(Presenter):
 register_presenter(Modes, ModesPresenter())
 
 
+def verdict_basis(m: Modes) -> str:
+    """What ``m.stable`` was judged from, in words for the summary."""
+    if m.all_eigenvalues is not None:
+        return "every eigenvalue"
+    if m.stable is False:
+        return "a growing root among the lowest"
+    if m.stable:
+        return "the lowest roots, and a proof that the others cannot grow"
+    return "unknown: only the lowest roots were computed and the proof for the others failed"
+
+
 def echo(m: Modes, summary: dict[str, Any]) -> list[str]:
+    verdict = {True: "stable", False: "UNSTABLE", None: "stability unknown"}[m.stable]
     return [f"modal @ {m.speed:g} rad/s: " + ", ".join(
         f"{f:.1f}{w[0].upper()}" for f, w in zip(m.frequencies[:6], m.whirl[:6], strict=False))
-        + " rad/s"]
+        + f" rad/s; {verdict}"]
 
 
 ANALYSIS = Analysis("modal", ModalOptions, modal, run,

@@ -68,3 +68,22 @@ def test_the_run_draws_the_mode_shapes_with_the_rotor(jeffcott):
     assert {"bearing", "disk"} <= gids
     assert "bearing" not in {line.get_gid() for ax in modes.plot()["mode_shapes"].axes
                              for line in ax.lines}
+
+
+def test_modal_summary_says_whether_and_how_the_rotor_is_stable(jeffcott, tmp_path, capsys):
+    """summary.json's modal section carries the verdict and what it was judged from: every
+    eigenvalue on a small model; on the 408-DOF train with n_modes the lowest roots and the
+    proof for the others, unstable at 1000 rad/s (as the full decomposition says)."""
+    out = tmp_path / "m"
+    assert main(["modal", str(PROBLEMS / "jeffcott.toml"), "--speed", "500", "--out",
+                 str(out)]) == 0
+    assert capsys.readouterr().out.count("; stable") == 1
+    s = json.loads((out / "summary.json").read_text())["modal"]
+    assert s["stable"] is True and s["stability_from"] == "every eigenvalue"
+    train = rc.load_problem(PROBLEMS / "industrial_train.toml")
+    for speed, verdict in ((300.0, True), (1000.0, False)):
+        summary = rc.modal(train.rotor, speed, n_modes=6).summary()
+        assert summary["stable"] is verdict
+        assert summary["stability_from"] == (
+            "the lowest roots, and a proof that the others cannot grow" if verdict
+            else "a growing root among the lowest")
