@@ -35,7 +35,7 @@ Examples
 >>> repr(modes).startswith("Modes(speed=0 rad/s")
 True
 >>> sorted(modes.summary())
-['modes', 'speed_rad_s']
+['modes', 'speed_rad_s', 'stability_from', 'stable']
 """
 
 from __future__ import annotations

@@ -184,7 +184,8 @@ def _grid_modes(rotor: Rotor, speed: float, pool: int) -> tuple[Modes, np.ndarra
     from the full decomposition after all (above, the verdict is then None, as
     :func:`~rotorcas.modal` gives it)."""
     eq = _equilibrium(rotor, speed)
-    m, vec = _modal_vectors(rotor, speed, eq, pool, ARNOLDI_FROM)
+    # one spare pair: the pool already holds more than twice the tracked modes
+    m, vec = _modal_vectors(rotor, speed, eq, pool, ARNOLDI_FROM, spare_pairs=1)
     if m.stable is None and m.all_eigenvalues is None and vec.shape[0] < SPARSE_FROM:
         m, vec = _modal_vectors(rotor, speed, eq, pool, SPARSE_FROM)
     return m, vec

@@ -278,9 +278,11 @@ def _modal(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
 
 
 def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,
-                   sparse_from: int, verdict: bool = True) -> tuple[Modes, np.ndarray]:
+                   sparse_from: int, verdict: bool = True, spare_pairs: int = 4
+                   ) -> tuple[Modes, np.ndarray]:
     """:func:`modal`'s modes and their vectors in the reduced coordinates (columns);
-    ``verdict=False``: on the Arnoldi path no stability proof (``stable`` None)."""
+    ``verdict=False``: on the Arnoldi path no stability proof (``stable`` None);
+    ``spare_pairs``: see :func:`~rotorcas.eigen.roots._solve_sparse`."""
     model = rotor.model if isinstance(rotor, Rotor) else rotor
     if model.bearings and equilibrium is None:
         if not isinstance(rotor, Rotor):
@@ -293,11 +295,12 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
     found = bounds = judged = None
     n = Mr.shape[0]
     if n_modes is not None and n >= sparse_from and 4 * n_modes < n and n_rigid == 0:
-        found = _solve_sparse(Mr, Dr, Kr, n_modes)
+        found = _solve_sparse(Mr, Dr, Kr, n_modes, spare_pairs)
         if found is not None and verdict:
-            judged = _arnoldi_verdict(Mr, Dr, Kr, found[2], n_modes, linear_band(model))
+            judged = _arnoldi_verdict(Mr, Dr, Kr, found[2], found[3], n_modes,
+                                      linear_band(model))
     if found is not None:
-        lam, vec, _ = found
+        lam, vec, _, _ = found
         everything = None
     else:
         everything, vec_all, bounds = _solve_all(Mr, Dr, Kr, n_rigid, n_modes)
@@ -309,40 +312,40 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
 
 
 def _arnoldi_verdict(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, near: np.ndarray,
-                     n_modes: int, band: int) -> bool | None:
-    """:func:`_lowest_verdict` from Arnoldi's roots for ``n_modes``; where the proof fails,
-    from twice and four times as many roots (a larger radius), while they are fewer than a
-    quarter of the DOFs."""
-    verdict = _lowest_verdict(Mr, Dr, Kr, near, band)
+                     bounds: np.ndarray, n_modes: int, band: int) -> bool | None:
+    """:func:`_lowest_verdict` from Arnoldi's roots for ``n_modes`` (with their round-off
+    ``bounds``); where the proof fails, from twice and four times as many roots (a larger
+    radius), while they are fewer than a quarter of the DOFs."""
+    verdict = _lowest_verdict(Mr, Dr, Kr, near, bounds, band)
     ask = n_modes
     for _ in range(_MORE_ROOTS):
         ask *= 2
         if verdict is not None or 4 * ask >= Mr.shape[0]:
             break
-        more = _solve_sparse(Mr, Dr, Kr, ask)
+        more = _solve_sparse(Mr, Dr, Kr, ask, spare_pairs=1)
         if more is None:
             break
-        verdict = _lowest_verdict(Mr, Dr, Kr, more[2], band)
+        verdict = _lowest_verdict(Mr, Dr, Kr, more[2], more[3], band)
     return verdict
 
 
-#: ARPACK's relative tolerance on mu = 1/lambda, the round-off bound of the roots it finds
-_ARNOLDI_BOUND = 1e-12
 #: where the proof fails for the roots asked, Arnoldi is asked for twice and four times as
 #: many (their radius is then larger) before the verdict is left unknown
 _MORE_ROOTS = 2
 
 
 def _lowest_verdict(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, near: np.ndarray,
-                    band: int | None = None) -> bool | None:
-    """The verdict from the roots nearest zero (every one Arnoldi found): False if one of
-    them grows, True if none does and the others, all at least as far from zero as the
-    farthest found, are proven not to grow; None otherwise."""
+                    bounds: np.ndarray, band: int | None = None) -> bool | None:
+    """The verdict from the roots nearest zero (every one Arnoldi found, each with its
+    round-off bound): False if one of them grows beyond its bound (the rule of
+    :attr:`Modes.stable`), True if none does and the others, all at least as far from zero
+    as the farthest found, are proven not to grow; None otherwise."""
     mag = np.abs(near)
-    if np.any(near.real > (STABILITY_TOL + _ARNOLDI_BOUND) * mag):
+    if np.any(near.real > STABILITY_TOL * mag + bounds):
         return False
-    # the farthest root found is known to ARPACK's tolerance: the proof from just inside it
-    R = float(mag.max()) * (1.0 - 100 * _ARNOLDI_BOUND)
+    # the farthest root found is known to its bound: the proof from just inside it
+    far = int(np.argmax(mag))
+    R = float(mag[far] - bounds[far])
     proven = faster_roots_cannot_grow(Mr, Dr, Kr, R, STABILITY_TOL, band)
     return True if proven else None
 

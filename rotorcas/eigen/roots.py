@@ -267,6 +267,50 @@ class _Operator(spla.LinearOperator):
     def _matvec(self, x: np.ndarray) -> np.ndarray:
         return self.matvec(np.ravel(x))
 
+    def _matmat(self, X: np.ndarray) -> np.ndarray:
+        return np.column_stack([self.matvec(np.ascontiguousarray(c)) for c in X.T])
+
+
+#: ARPACK's relative tolerance on mu = 1/lambda (so on lambda too)
+_ARNOLDI_TOL = 1e-12
+
+
+#: largest backward error of an Arnoldi root accepted (a backward-stable decomposition's
+#: are ~1e-15, the benchmark rotors' Arnoldi roots 1e-16..5e-14; on a nearly free rotor,
+#: soft supports making the operator's norm 1e10 times its smallest eigenvalue, they reach
+#: 1e-3: roots a few percent off, which the full decomposition then replaces)
+_BACKWARD_TOL = 1e-10
+
+
+def _backward_error(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: np.ndarray,
+                    q: np.ndarray) -> float:
+    """The largest backward error of the eigenpairs (lam_i, q[:, i]) of the quadratic
+    problem, ||P(lam) q|| / ((|lam|^2 ||M|| + |lam| ||D|| + ||K||) ||q||) (Tisseur 2000),
+    in 1-norms of the matrices."""
+    if lam.size == 0:
+        return 0.0
+    k = lam.size
+    Q = np.hstack([q.real, q.imag])  # real products (n x n by n x 2k): no complex BLAS call
+
+    def times(X: np.ndarray) -> np.ndarray:
+        XQ = X @ Q
+        return XQ[:, :k] + 1j * XQ[:, k:]
+
+    res = times(K) + times(D) * lam + times(M) * lam**2
+    norms = [float(np.abs(X).sum(axis=0).max()) for X in (M, D, K)]
+    mag = np.abs(lam)
+    scale = (mag**2 * norms[0] + mag * norms[1] + norms[2]) * np.linalg.norm(q, axis=0)
+    return float(np.max(np.linalg.norm(res, axis=0) / np.maximum(scale, 1e-300)))
+
+
+def _inverse_norm_bound(lu: spla.SuperLU, n: int) -> float:
+    """||K^-1||_1 from its LU, estimated by Higham's method (a few solves with K and
+    K^T; the estimate is within a factor of about 3 of the norm and exact for most
+    matrices)."""
+    op = spla.LinearOperator((n, n), matvec=lu.solve, rmatvec=lambda x: lu.solve(x, trans="T"),
+                             dtype=float)
+    return float(spla.onenormest(op))
+
 
 #: up to this many reduced DOFs Arnoldi applies the inverse first-order operator as one
 #: dense matrix (formed from the sparse LU of K): cheaper than a solve at every step
@@ -274,14 +318,27 @@ DENSE_OPERATOR_UP_TO = 128
 
 
 def _solve_sparse(
-    Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_modes: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_modes: int, spare_pairs: int = 4
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
     """The lowest modes by Arnoldi on the inverse first-order form (the largest mu = 1/lambda
     of A^-1 = [[-K^-1 D, -K^-1 M], [I, 0]], the same operator as shift-invert about 0),
     applied through a sparse LU of K; None if K cannot be factorised (a rigid-body mode:
     then the dense solver is used).  Returns the oscillatory roots (ascending in Im), their
-    vectors and every root Arnoldi found (real ones and both members of each pair): all the
-    roots nearer zero than the farthest of them.
+    vectors, every root Arnoldi found (real ones and both members of each pair: all the
+    roots nearer zero than the farthest of them) and a round-off bound on each of those.
+
+    ``spare_pairs``: roots asked beyond the n_modes pairs, in pairs.  Arnoldi takes the
+    roots nearest zero, the modes are then ranked by frequency, so a heavily damped mode of
+    low frequency but larger |lambda| needs the spare ones to be among them (4 for
+    :func:`rotorcas.modal`; the Campbell grid, whose pool already holds twice the tracked
+    modes, asks 1: ARPACK's cost grows fast with the roots asked).
+
+    The bound of a root is that of the inverse form (:func:`_inverse`): eps ||A^-1|| in mu,
+    eps ||A^-1|| |lambda|^2 in lambda, with ||A^-1||_1 exact for the dense operator and
+    bounded by ||K^-1||_1 (estimated) times the norms of D and M otherwise, plus ARPACK's
+    tolerance.  On a nearly free rotor (soft supports: a tiny slowest root, a large
+    ||A^-1||) the fast roots are only that accurate, and their real parts scatter by as
+    much.
 
     The state is [q, lambda q / w0] with w0 ~ the slowest |lambda| (the Rayleigh quotient of
     K's deflection under M's inertia load): unscaled, the q half of a slow mode's Krylov
@@ -306,6 +363,7 @@ def _solve_sparse(
         np.negative(A[:n], out=A[:n])
         A[n:, :n] = np.eye(n) / w0
         op = _Operator(A.dot, 2 * n)
+        norm = float(np.abs(A).sum(axis=0).max())
     else:
         DMs, solve = sp.csr_matrix(DM), lu.solve
 
@@ -317,22 +375,25 @@ def _solve_sparse(
             return out
 
         op = _Operator(matvec, 2 * n)
+        norm = _inverse_norm_bound(lu, n) * float(np.abs(DM).sum(axis=0).max()) + 1.0 / w0
     # a fixed start (ARPACK's own is random): the same modes, to the bit, on every call
     v0 = np.random.default_rng(0).standard_normal(2 * n)
-    # the two roots of each of n_modes pairs and one spare pair (ARPACK's cost grows fast
-    # with the roots asked); should overdamped roots leave fewer than n_modes pairs among
-    # them, once more with room for those and 6 more
-    extra = 2
+    # the two roots of each of n_modes pairs and the spare pairs; should overdamped roots
+    # leave fewer than n_modes pairs among them, once more with room for those and 6 more
+    extra = 2 * spare_pairs
     for _ in range(2):
         k = min(2 * n_modes + extra, 2 * n - 2)
         try:
-            mu, vecs = spla.eigs(op, k=k, which="LM", tol=1e-12, v0=v0)
+            mu, vecs = spla.eigs(op, k=k, which="LM", tol=_ARNOLDI_TOL, v0=v0)
         except (RuntimeError, spla.ArpackError):
             return None
         ok = np.abs(mu) > 0
         found = 1.0 / mu[ok]
         lam, vec = _oscillatory(found, vecs[n:, ok])
         if lam.size >= n_modes:
-            return lam, vec, found
+            if _backward_error(Mr, Dr, Kr, found, vecs[:n, ok]) > _BACKWARD_TOL:
+                return None  # Arnoldi's roots are not roots of the model: decompose in full
+            mag = np.abs(found)
+            return lam, vec, found, _ROUNDOFF * norm * mag**2 + _ARNOLDI_TOL * mag
         extra = 2 * n_modes + extra - 2 * lam.size + 6
     return None

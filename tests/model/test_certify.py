@@ -211,3 +211,49 @@ def test_bad_input_is_refused_or_proves_nothing():
     assert faster_roots_cannot_grow(empty, empty, empty, 1.0, STABILITY_TOL)
     # a band beyond the matrix is clipped to it
     assert faster_roots_cannot_grow(*journal(1e2), 20.0, STABILITY_TOL, band=5)
+
+
+def soft_rotor(n_elements, c=0.0):
+    """A shaft with two disks on very soft springs (1e-3 N/m): nearly free, so the slowest
+    root is ~3e-6 rad/s and Arnoldi's operator spans ten decades."""
+    r = rc.Rotor(material=rc.STEEL, beam="timoshenko")
+    r.shaft(np.linspace(0.0, 1.0, n_elements + 1), diameter=0.05)
+    for x in (0.35, 0.65):
+        r.disk(round(x * n_elements) / n_elements, mass=10.0, Ip=0.1, Id=0.05)
+    for x in (0.0, 1.0):
+        r.spring(x, kyy=1e-3, kzz=1e-3, cyy=c, czz=c)
+    return r
+
+
+@pytest.mark.parametrize("c", [0.0, 1.0])
+def test_a_nearly_free_rotor_is_not_judged_from_inaccurate_arnoldi_roots(c):
+    """On a nearly free rotor ARPACK's fast roots come back a few percent off (backward
+    error ~1e-3, real parts of +1e-2 |lambda| on a stable rotor: a false "unstable"): they
+    are refused, and the Campbell grid (84 DOFs) and modal(n_modes) (164 DOFs) decompose in
+    full, with the verdict and frequencies of the full decomposition (review finding)."""
+    speeds = np.linspace(100.0, 1000.0, 4)
+    rotor = soft_rotor(20, c)
+    camp = rc.campbell(rotor, speeds, n_modes=4)
+    full = [rc.modal(rotor, s) for s in speeds]
+    assert list(camp.stable) == [m.stable for m in full] == [True] * 4
+    np.testing.assert_allclose(camp.frequencies[-1], full[-1].frequencies[:4], rtol=1e-9)
+    big = soft_rotor(40, c)
+    few = rc.modal(big, 800.0, n_modes=10)
+    ref = rc.modal(big, 800.0)
+    assert few.stable is ref.stable is True
+    np.testing.assert_allclose(few.eigenvalues, ref.eigenvalues[:10], rtol=1e-9)
+
+
+def test_modal_n_modes_keeps_a_heavily_damped_slow_mode():
+    """Arnoldi takes the roots nearest zero, modes are ranked by frequency: a mode of
+    w = 3.5, zeta = 0.95 (|lambda| 3.5, Im 1.09) is the second lowest and must be among the
+    roots asked (modal keeps four spare pairs; review finding with one)."""
+    from rotorcas.eigen.roots import _solve_sparse
+
+    n = 200
+    w = np.arange(1.0, n + 1)
+    z = np.full(n, 0.01)
+    w[3], z[3] = 3.5, 0.95
+    lam = _solve_sparse(np.eye(n), np.diag(2 * z * w), np.diag(w**2), 2)[0][:2]
+    exact = -z * w + 1j * w * np.sqrt(1 - z**2)
+    np.testing.assert_allclose(lam, exact[np.argsort(exact.imag)][:2], rtol=1e-10)
