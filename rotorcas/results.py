@@ -133,12 +133,16 @@ class Presenter:
         return paths
 
 
-_PRESENTERS: dict[type, Presenter] = {}
+#: the attribute of a result class that holds its presenter (on the class itself, not in a
+#: module-level table: a test runner that imports this module a second time, as pytest's
+#: importlib mode does when it collects the module's doctests, would otherwise register into
+#: one table and look up in the other)
+_PRESENTER_ATTR = "_rotorcas_presenter"
 
 
 def register_presenter(cls: type, presenter: Presenter) -> Presenter:
     """Present instances of ``cls`` (and its subclasses) with ``presenter``."""
-    _PRESENTERS[cls] = presenter
+    setattr(cls, _PRESENTER_ATTR, presenter)
     return presenter
 
 
@@ -147,8 +151,9 @@ def presenter_for(result: Any) -> Presenter:
     import rotorcas.analyses  # noqa: F401  (registers the presenters of the declared analyses)
 
     for cls in type(result).__mro__:
-        if cls in _PRESENTERS:
-            return _PRESENTERS[cls]
+        found = cls.__dict__.get(_PRESENTER_ATTR)
+        if found is not None:
+            return found
     return Presenter()
 
 
