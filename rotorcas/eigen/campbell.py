@@ -15,8 +15,17 @@ from .._validate import finite, nonnegative
 from ..errors import ModelError
 from ..model.rotor import Rotor
 from ..results import Result
-from .modes import SPARSE_FROM, STABILITY_TOL, Modes, _modal_vectors, linear_system, lowest_modes
-from .refine import bandwidth, refine_root
+from .modes import (
+    SPARSE_FROM,
+    STABILITY_TOL,
+    Modes,
+    _modal_vectors,
+    film_equilibrium,
+    linear_band,
+    linear_system,
+    lowest_modes,
+)
+from .refine import refine_root
 
 __all__ = ["Campbell", "CriticalSpeed", "InstabilityOnset", "campbell"]
 
@@ -183,10 +192,10 @@ def _grid_modes(rotor: Rotor, speed: float, pool: int) -> tuple[Modes, np.ndarra
     not find cannot grow; where that proof fails on a model below :data:`SPARSE_FROM` DOFs,
     from the full decomposition after all (above, the verdict is then None, as
     :func:`~rotorcas.modal` gives it)."""
-    eq = _equilibrium(rotor, speed)
+    eq = film_equilibrium(rotor, speed)
     # one spare pair: the pool already holds more than twice the tracked modes
     m, vec = _modal_vectors(rotor, speed, eq, pool, ARNOLDI_FROM, spare_pairs=1)
-    if m.stable is None and m.all_eigenvalues is None and vec.shape[0] < SPARSE_FROM:
+    if m.stable is None and vec.shape[0] < SPARSE_FROM:
         m, vec = _modal_vectors(rotor, speed, eq, pool, SPARSE_FROM)
     return m, vec
 
@@ -219,7 +228,6 @@ class _BranchPicker:
         self._cache: dict[float, Modes] = {}
         self._roots: dict[tuple[float, int], complex] = {}
         self._known: dict[tuple[int, int, int], list[tuple[float, complex, np.ndarray]]] = {}
-        self._band: int | None = None
         self.iterated = self.fallbacks = 0  # roots by inverse iteration, and not accepted
 
     def modes(self, s: float) -> Modes:
@@ -265,10 +273,8 @@ class _BranchPicker:
                                                    (sp[b], lb[j], self.vecs[b][:, j])])
         (s0, l0, v0), (s1, l1, _) = sorted(known, key=lambda p: abs(p[0] - s))[:2]
         guess = l0 + (l1 - l0) * (s - s0) / (s1 - s0)
-        _, M, D, K, T = linear_system(self.rotor, s, _equilibrium(self.rotor, s))
-        if self._band is None:
-            self._band = bandwidth(M, D, K)
-        found = refine_root(M, D, K, guess, v0, self._band)
+        model, M, D, K, T = linear_system(self.rotor, s, film_equilibrium(self.rotor, s))
+        found = refine_root(M, D, K, guess, v0, linear_band(model))
         if found is None:
             return None
         lam, v = found
@@ -309,14 +315,6 @@ def _gap(pool: np.ndarray, lam: complex) -> float:
     d = np.abs(pool - lam)
     d = d[d > 0]
     return float(d.min()) if d.size else np.inf
-
-
-def _equilibrium(rotor: Rotor, speed: float) -> Any:
-    if not rotor.model.bearings:
-        return None
-    from ..equilibrium import static
-
-    return static(rotor, speed=speed)
 
 
 def _crossings(g: np.ndarray) -> np.ndarray:

@@ -84,23 +84,17 @@ def faster_roots_cannot_grow(M: np.ndarray, D: np.ndarray, K: np.ndarray, R: flo
     Wi, Wj, Wv = circulatory_bound(K, band)
     if Wi.size:
         band = max(band, int((Wi - Wj).max()))
-    m_low, m_up = _band(M, band)
-    if not all(np.array_equal(a, b) for a, b in zip(m_low, m_up, strict=True)):
+    if not all(np.array_equal(np.diagonal(M, -k), np.diagonal(M, k))
+               for k in range(1, band + 1)):
         return False
-    k_low, k_up = _band(K, band)
-    d_low, d_up = _band(D, band)
+    mass, mass_abs = _symmetric_band(M, band)
+    k_s, k_s_abs = _symmetric_band(K, band)
+    d_s, d_s_abs = _symmetric_band(D, band)
     tau = 0.75 * tol
-    mass = np.zeros((band + 1, n))
-    stiffness, stiffness_abs = np.zeros((band + 1, n)), np.zeros((band + 1, n))
-    damping, damping_abs = np.zeros((band + 1, n)), np.zeros((band + 1, n))
-    for k in range(band + 1):  # lower band storage: ab[k, j] = A[j + k, j]
-        mass[k, : n - k] = m_low[k]
-        stiffness[k, : n - k] = 0.5 * (k_low[k] + k_up[k]) + (0.25 * R * R) * m_low[k]
-        stiffness_abs[k, : n - k] = (0.5 * (np.abs(k_low[k]) + np.abs(k_up[k]))
-                                     + (0.25 * R * R) * np.abs(m_low[k]))
-        damping[k, : n - k] = 0.5 * (d_low[k] + d_up[k]) + (tau * R) * m_low[k]
-        damping_abs[k, : n - k] = (0.5 * (np.abs(d_low[k]) + np.abs(d_up[k]))
-                                   + (tau * R) * np.abs(m_low[k]))
+    stiffness = k_s + (0.25 * R * R) * mass
+    stiffness_abs = k_s_abs + (0.25 * R * R) * mass_abs
+    damping = d_s + (tau * R) * mass
+    damping_abs = d_s_abs + (tau * R) * mass_abs
     np.subtract.at(damping, (Wi - Wj, Wj), Wv / R)
     np.add.at(damping_abs, (Wi - Wj, Wj), np.abs(Wv) / R)
     # the rounding of forming the two matrices (a few eps of each entry's terms), taken off
@@ -121,10 +115,17 @@ def _row_sums(ab: np.ndarray) -> np.ndarray:
     return out
 
 
-def _band(X: np.ndarray, band: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """The diagonals X[j + k, j] and X[j, j + k], k = 0..band."""
-    return ([np.diagonal(X, -k) for k in range(band + 1)],
-            [np.diagonal(X, k) for k in range(band + 1)])
+def _symmetric_band(X: np.ndarray, band: int) -> tuple[np.ndarray, np.ndarray]:
+    """The symmetric part (X + X^T) / 2 in lower band storage (ab[k, j] = A[j + k, j],
+    k = 0..band), and the same of (|X| + |X^T|) / 2: the sizes of its entries' terms, for
+    their rounding."""
+    n = X.shape[0]
+    ab, ab_abs = np.zeros((band + 1, n)), np.zeros((band + 1, n))
+    for k in range(band + 1):
+        low, up = np.diagonal(X, -k), np.diagonal(X, k)
+        ab[k, : n - k] = 0.5 * (low + up)
+        ab_abs[k, : n - k] = 0.5 * (np.abs(low) + np.abs(up))
+    return ab, ab_abs
 
 
 def circulatory_bound(K: np.ndarray, band: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -254,12 +254,7 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
     damping and shape are needed.  Falls back to :func:`modal` with a rigid-body mode or a
     singular stiffness."""
     speed = nonnegative("speed", speed)
-    model = rotor.model
-    equilibrium = None
-    if model.bearings:
-        from ..equilibrium import static
-
-        equilibrium = static(rotor, speed=speed)
+    equilibrium = film_equilibrium(rotor, speed)
     model, Mr, Dr, Kr, T = linear_system(rotor, speed, equilibrium)
     inverse = None
     if Mr.shape[0] < SPARSE_FROM and _rigid_body_count(model, equilibrium) == 0:
@@ -270,6 +265,16 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
     lam, vec = _oscillatory(inverse[0], inverse[1])
     lam, vec = lam[:n_modes], vec[:, :n_modes]
     return _modes(model, speed, lam, np.asarray(T @ vec).T)
+
+
+def film_equilibrium(rotor: Rotor, speed: float) -> Any:
+    """The static equilibrium at ``speed`` where the films' coefficients are taken (None
+    for a rotor without oil films)."""
+    if not rotor.model.bearings:
+        return None
+    from ..equilibrium import static
+
+    return static(rotor, speed=speed)
 
 
 def _modal(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | None,

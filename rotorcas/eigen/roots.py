@@ -303,12 +303,12 @@ def _backward_error(M: np.ndarray, D: np.ndarray, K: np.ndarray, lam: np.ndarray
     return float(np.max(np.linalg.norm(res, axis=0) / np.maximum(scale, 1e-300)))
 
 
-def _inverse_norm_bound(lu: spla.SuperLU, n: int) -> float:
+def _inverse_norm_bound(lu: spla.SuperLU) -> float:
     """||K^-1||_1 from its LU, estimated by Higham's method (a few solves with K and
     K^T; the estimate is within a factor of about 3 of the norm and exact for most
     matrices)."""
-    op = spla.LinearOperator((n, n), matvec=lu.solve, rmatvec=lambda x: lu.solve(x, trans="T"),
-                             dtype=float)
+    op = spla.LinearOperator(lu.shape, matvec=lu.solve,
+                             rmatvec=lambda x: lu.solve(x, trans="T"), dtype=float)
     return float(spla.onenormest(op))
 
 
@@ -375,7 +375,7 @@ def _solve_sparse(
             return out
 
         op = _Operator(matvec, 2 * n)
-        norm = _inverse_norm_bound(lu, n) * float(np.abs(DM).sum(axis=0).max()) + 1.0 / w0
+        norm = _inverse_norm_bound(lu) * float(np.abs(DM).sum(axis=0).max()) + 1.0 / w0
     # a fixed start (ARPACK's own is random): the same modes, to the bit, on every call
     v0 = np.random.default_rng(0).standard_normal(2 * n)
     # the two roots of each of n_modes pairs and the spare pairs; should overdamped roots
