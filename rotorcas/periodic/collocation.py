@@ -30,7 +30,7 @@ from ..errors import ConvergenceError, ModelError
 from .first_order import FirstOrder, evaluate, force_kernel
 
 __all__ = ["POINTS", "CollocationScheme", "IntervalMaps", "IntervalOperators", "butcher",
-           "solve_collocation", "stage_blocks"]
+           "condensed_jacobians", "solve_collocation", "stage_blocks"]
 
 POINTS = ("radau", "legendre")
 
@@ -109,6 +109,16 @@ def stage_blocks(Jf: np.ndarray) -> np.ndarray:
     return blk
 
 
+def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray) -> np.ndarray:
+    """W_k = blk_k (I - CQ blk_k)^-1 of every interval (blk_k: :func:`stage_blocks` of the
+    Jacobians Jf at its collocation points), so that the journal forces of a perturbation
+    are W_k times its stage journal states; from the transposed systems (d nb2 right-hand
+    sides)."""
+    blk = stage_blocks(Jf)
+    A = np.eye(CQ.shape[0])[None] - CQ[None] @ blk
+    return np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)
+
+
 class IntervalMaps:
     """The transitions and monodromy of a collocation whose intervals condense to
 
@@ -125,10 +135,7 @@ class IntervalMaps:
 
     def transitions(self, Jf: np.ndarray) -> np.ndarray:
         """G_k = dx_{k+1}/dx_k of every interval given the force Jacobians at its points."""
-        blk = stage_blocks(Jf)
-        A = np.eye(self.CQ.shape[0])[None] - self.CQ[None] @ blk
-        # W_k = blk A_k^-1 from the transposed systems: d nb2 right-hand sides, not 2n
-        W = np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)
+        W = condensed_jacobians(self.CQ, Jf)
         return self.Phi_x[None] + self.Phi_F[None] @ (W @ self.CP[None])
 
     def monodromy(self, Jf: np.ndarray) -> np.ndarray:

@@ -26,7 +26,7 @@ import scipy.sparse.linalg as spla
 from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .collocation import CollocationScheme, _butcher, stage_blocks
+from .collocation import CollocationScheme, _butcher, condensed_jacobians
 from .first_order import journal_jacobians
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
@@ -65,7 +65,6 @@ class SparseMonodromy:
         self.V, self.Vi = V, np.linalg.inv(V)
         self.shifts = h * lam
         P, M, D, K = system.sparse
-        self.Msp, self.Ksp = P.csc(M), P.csc(K)
         # (I - c A0)^-1 through S(c) = M + c D + c^2 K; conjugate shifts give conjugate
         # solutions of conjugate right-hand sides, so only one of each pair is factorised
         self._lu: list[tuple[int, bool]] = []
@@ -90,28 +89,24 @@ class SparseMonodromy:
         paired = {src for src, conj in self._lu if conj}
         self._Vu = V[:, self._unique] * np.array([2.0 if i in paired else 1.0
                                                   for i in self._unique])
-        self._beta = self.Vi.sum(axis=1)
-        self._wV = self.w @ self._Vu
-        self._keep = 1.0 - self.w.sum()
+        wV = self.w @ self._Vu
+        keep = 1.0 - self.w.sum()
         # stage u_i = sum_r Vu[i, r] (beta_r x1 + s_r y2_r), v_i = sum_r Vu[i, r] y2_r with
         # (M + s_r D + s_r^2 K) y2_r = beta_r (M x2 - s_r K x1): M and K act once per
         # interval for every shift
-        bu = self._beta[self._unique]
+        bu = self.Vi.sum(axis=1)[self._unique]
         su = self.shifts[self._unique]
         self._bu, self._bsu = bu, bu * su
-        self.Ksp, self.Msp = self.Ksp.tocsr(), self.Msp.tocsr()
         self._jq = np.real(self._Vu @ bu)
         self._jsq = self._Vu * su[None, :]
         self._jv = self._Vu
-        self._a_q = self._keep + float(np.real(self._wV @ bu))
-        self._c_q = self._wV * su
-        self._c_v = self._wV
         # the end state's linear part in three operations per interval: the start state
         # scaled row-wise (a_q on q, keep on v) plus Re([c_q; c_v] y2)
-        self._c_qv = np.array([self._c_q, self._c_v])
-        self._lin = np.concatenate([np.full(n, self._a_q), np.full(n, self._keep)])[:, None]
+        a_q = keep + float(np.real(wV @ bu))
+        self._c_qv = np.array([wV * su, wV])
+        self._lin = np.concatenate([np.full(n, a_q), np.full(n, keep)])[:, None]
         # K acting on q and M on v as one product
-        self._KM = sp.block_diag([self.Ksp, self.Msp], format="csr")
+        self._KM = sp.block_diag([P.csc(K), P.csc(M)], format="csr")
         self.cols = cols
         # the journal-force columns Q = L0^-1 (h a kron Bf), Bf f = (0, M^-1 E^T f): the mixed
         # right-hand side of shift i for the force f at stage j is h (V^-1 a)_ij E^T e_f, so
@@ -134,10 +129,8 @@ class SparseMonodromy:
         # the film Jacobians at the collocation points, interval by interval
         if Jf is None:
             Jf = journal_jacobians(system, Y, N, d)
-        blk = stage_blocks(Jf)
-        A = np.eye(d * 2 * nb2)[None] - self.CQ[None] @ blk
         # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx)
-        self.W = np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)
+        self.W = condensed_jacobians(self.CQ, Jf)
         self.matvecs = 0
 
     def apply(self, x: np.ndarray) -> np.ndarray:
