@@ -7,13 +7,19 @@ full one on the quantity that matters for the nonlinear problem, the journals' r
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
+from .._cache import cached_for
 from .._validate import fmt
-from ..errors import ModelError
+from ..errors import ConvergenceError, ModelError
 
-__all__ = ["craig_bampton", "reduction_error"]
+__all__ = ["FixedInterfaceBasis", "craig_bampton", "fixed_interface_basis", "reduction_error"]
 
 
 def craig_bampton(M: np.ndarray, K: np.ndarray, E: np.ndarray, modes: int
@@ -67,3 +73,152 @@ def reduction_error(full: tuple[np.ndarray, np.ndarray, np.ndarray],
              for (M, D, K), Er in ((full, E_full), (reduced, E_red))]
         err = max(err, float(np.linalg.norm(H[1] - H[0]) / np.linalg.norm(H[0])))
     return err
+
+
+#: interiors up to this many DOFs get every fixed-interface mode from one dense eigh
+DENSE_INTERIOR = 200
+
+
+@dataclass(frozen=True)
+class FixedInterfaceBasis:
+    """A Craig-Bampton basis of a system whose journals are coordinates.
+
+    ``Psi`` (n x (nb + m + r)): columns 0..nb-1 are the constraint modes (unit displacement
+    of one journal DOF, the interior following statically), then the ``m`` fixed-interface
+    modes below ``cutoff`` (rad/s) by increasing frequency, then ``r`` residual vectors (the
+    constraint modes' first-order inertia correction for the modes left out); the journal
+    rows of Psi are ``[I 0 0]``.
+    """
+
+    Psi: np.ndarray
+    frequencies: np.ndarray
+    cutoff: float
+    residual: int
+
+    @property
+    def modes(self) -> int:
+        return int(self.frequencies.size)
+
+    def describe(self, n: int) -> str:
+        nb = self.Psi.shape[1] - self.modes - self.residual
+        return (f"Craig-Bampton: {nb} journal DOFs + {self.modes} fixed-interface modes "
+                f"(below {self.cutoff:.4g} rad/s) + {self.residual} residual vectors of "
+                f"{n} DOFs")
+
+
+class _InteriorModes:
+    """The static constraint modes and the fixed-interface modes of one (M, K interior),
+    computed once and extended when a higher cut-off is asked for."""
+
+    def __init__(self, M: sp.csc_matrix, K: sp.csc_matrix, b: np.ndarray) -> None:
+        n = M.shape[0]
+        self.b, self.i = b, np.setdiff1d(np.arange(n), b)
+        i = self.i
+        self.Kii, self.Kib = K[i][:, i].tocsc(), K[i][:, b].toarray()
+        self.Mii = M[i][:, i].tocsc()
+        self.Mib = M[i][:, b].toarray()
+        self.M = M
+        try:
+            lu = spla.splu(self.Kii)
+        except RuntimeError:
+            raise ModelError(
+                "the rotor with its journals held has a rigid-body mode; a Craig-Bampton "
+                "reduction needs the interior supported") from None
+        static = -lu.solve(self.Kib)
+        if not np.all(np.isfinite(static)):
+            raise ModelError("the rotor with its journals held has a rigid-body mode")
+        self.static = static
+        self._lu = lu
+        self.Ks = (0.5 * (self.Kii + self.Kii.T)).tocsc()
+        self.w = np.zeros(0)
+        self.phi = np.zeros((i.size, 0))
+        self.complete = i.size == 0
+        self._bases: dict[int, np.ndarray] = {}
+
+    def below(self, cutoff: float) -> tuple[np.ndarray, np.ndarray]:
+        """Frequencies and shapes of every fixed-interface mode below ``cutoff``."""
+        nI = self.i.size
+        while not self.complete and (self.w.size == 0 or self.w[-1] < cutoff):
+            k = max(32, 2 * self.w.size)
+            if nI <= DENSE_INTERIOR or k >= nI - 1:
+                w2, phi = sla.eigh(self.Ks.toarray(), self.Mii.toarray())
+                self.complete = True
+            else:
+                try:
+                    w2, phi = spla.eigsh(self.Ks, k=k, M=self.Mii, sigma=0.0, which="LM")
+                except spla.ArpackNoConvergence as err:
+                    raise ConvergenceError(
+                        "ARPACK did not converge on the fixed-interface modes; keep every "
+                        "DOF (no reduction)", solver="arpack", status="no convergence"
+                    ) from err
+                o = np.argsort(w2)
+                w2, phi = w2[o], phi[:, o]
+            if w2[0] <= 0.0:
+                raise ModelError("the rotor with its journals held is not positive definite; "
+                                 "a Craig-Bampton reduction needs the interior supported")
+            self.w, self.phi = np.sqrt(w2), phi
+            self._bases.clear()  # recomputed modes may differ in sign
+        m = int(np.searchsorted(self.w, cutoff))
+        return self.w[:m], self.phi[:, :m]
+
+    def basis(self, m: int) -> np.ndarray:
+        """Psi with the lowest ``m`` computed fixed-interface modes (built once per m)."""
+        Psi = self._bases.get(m)
+        if Psi is None:
+            phi = self.phi[:, :m]
+            R = self.residual_vectors(phi)
+            n, nb, i = self.M.shape[0], self.b.size, self.i
+            Psi = np.zeros((n, nb + m + R.shape[1]))
+            Psi[self.b, np.arange(nb)] = 1.0
+            Psi[np.ix_(i, np.arange(nb))] = self.static
+            Psi[np.ix_(i, nb + np.arange(m))] = phi
+            Psi[np.ix_(i, nb + m + np.arange(R.shape[1]))] = R
+            Psi.flags.writeable = False
+            self._bases[m] = Psi
+        return Psi
+
+    def residual_vectors(self, phi: np.ndarray) -> np.ndarray:
+        """The first-order inertia correction of the constraint modes for the modes left out:
+        K_ii^-1 (M_ii S + M_ib), M-orthogonal to the kept modes ``phi`` and M-orthonormal
+        (independent columns only).  Without them the truncation error of the multipliers
+        falls slowly with the cut-off; with them a cut-off of 8 times the highest harmonic
+        gives the 12 leading multipliers of the benchmark machine and of the paper's example
+        within 1e-7 in modulus of the full model's."""
+        R = self._lu.solve(self.Mii @ self.static + self.Mib)
+        size = float(np.einsum("ij,ij->", R, self.Mii @ R))  # before the kept modes leave
+        R -= phi @ (phi.T @ (self.Mii @ R))
+        ev, U = np.linalg.eigh(R.T @ (self.Mii @ R))
+        # what the kept modes already span leaves rounding noise: drop it relative to the
+        # vectors' size before the projection, not after
+        keep = ev > 1e-20 * size
+        return R @ (U[:, keep] / np.sqrt(ev[keep]))
+
+    def matches(self, K: sp.csc_matrix) -> bool:
+        i, b = self.i, self.b
+        return (K[i][:, i] != self.Kii).nnz == 0 and np.array_equal(K[i][:, b].toarray(),
+                                                                     self.Kib)
+
+
+def fixed_interface_basis(system: Any, cutoff: float) -> FixedInterfaceBasis:
+    """The Craig-Bampton basis of ``system`` (a DynamicSystem whose journals are
+    coordinates) with every fixed-interface mode below ``cutoff`` rad/s.
+
+    The interior eigenproblem (shift-invert Lanczos on the sparse interior for a large model)
+    depends only on M and the interior rows of K, which the films do not touch, so it is
+    computed once for the mass matrix shared by every system of a model and reused across
+    speeds; a system with another interior stiffness gets its own."""
+    cols = system.journal_columns
+    if cols is None:
+        raise ModelError("a Craig-Bampton basis needs journals that are coordinates")
+    P, Mv, _, Kv = system.sparse
+    M, K = P.csc(Mv), P.csc(Kv)
+    store = cached_for(system.M, "fixed-interface modes", dict)
+    key = tuple(int(c) for c in cols)
+    modes = store.get(key)
+    if modes is None or not modes.matches(K):
+        modes = _InteriorModes(M, K, np.asarray(cols))
+        store[key] = modes
+    w, _ = modes.below(cutoff)
+    Psi = modes.basis(w.size)
+    return FixedInterfaceBasis(Psi=Psi, frequencies=w, cutoff=float(cutoff),
+                               residual=Psi.shape[1] - cols.size - w.size)

@@ -64,7 +64,9 @@ DENSE_BELOW = 60
 def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.ndarray,
                         scheme: CollocationScheme = FLOQUET, dense: bool | None = None,
                         warm: dict[str, np.ndarray] | None = None,
-                        jacobian_samples: np.ndarray | None = None) -> np.ndarray:
+                        jacobian_samples: np.ndarray | None = None,
+                        reduced: bool | None = None,
+                        route: dict[str, str] | None = None) -> np.ndarray:
     """Floquet multipliers of the orbit whose journals have these Fourier coefficients, from
     the monodromy of the Radau IIA collocation of the variational equation.
 
@@ -72,9 +74,15 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     assembled in second-order form by :class:`~rotorcas.periodic.monodromy.RadauMonodromy`,
     for Legendre points by the first-order :class:`IntervalOperators`); ``dense=False``:
     the :data:`~rotorcas.periodic.floquet.LEADING` multipliers of largest modulus by
-    Arnoldi on the matrix-free monodromy (:mod:`rotorcas.periodic.floquet`, O(n) per
-    product); None (default) picks dense below :data:`DENSE_BELOW` coordinates.  ``warm``
-    carries the Arnoldi start from one orbit to the next along a branch.
+    Arnoldi on the matrix-free monodromy of the full model (:mod:`rotorcas.periodic.floquet`,
+    O(n) per product).  ``dense=None`` (default): dense below :data:`DENSE_BELOW`
+    coordinates; above, the leading ones from the Craig-Bampton reduction
+    (:mod:`rotorcas.periodic.reduced`: a cost that does not grow with the mesh, moduli
+    within about 2e-7 of the full model's) unless ``reduced=False``, and by Arnoldi when the
+    reduction does not apply or its guard sends the decision to the full model.
+    ``reduced=True`` asks for the reduced route (ModelError if it cannot serve).  ``warm``
+    carries the Arnoldi start from one orbit to the next along a branch; ``route``, a dict,
+    receives under "floquet" the route taken.
 
     ``jacobian_samples`` (N_s, nb2, 2 nb2): the film Jacobians at N_s = 2H + 1 equispaced
     times of the period, as the Fourier solve has them.  Where their trigonometric series has
@@ -83,7 +91,8 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     bounds the interpolation error of a decaying series), the Jacobians at the collocation
     points are interpolated from them instead of evaluated; otherwise they are evaluated.
     """
-    if dense is None:
+    auto = dense is None
+    if auto:
         dense = system.n < DENSE_BELOW or system.journal_columns is None
     c = _butcher_nodes(scheme)
     h = period / scheme.intervals
@@ -92,10 +101,31 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     Jf = None
     if jacobian_samples is not None:
         Jf = _interpolated_jacobians(jacobian_samples, 2 * np.pi / period, tau, scheme)
+    if reduced or (auto and not dense and reduced is None and system.E.shape[0]):
+        from .floquet import LEADING
+        from .reduced import reduced_multipliers
+
+        if Jf is None:
+            Jf = journal_jacobians(system, Y, scheme.intervals, c.size)
+        out = reduced_multipliers(system, period, scheme, Y, journal_coef.shape[1] - 1,
+                                  LEADING, Jf)
+        if out is not None:
+            if route is not None:
+                route["floquet"] = "reduced: " + out[1]
+            return out[0]
+        if reduced:
+            raise ModelError("the Craig-Bampton route cannot serve this orbit (no supported "
+                             "interior, no real reduction, or a multiplier near the unit "
+                             "circle); use floquet_multipliers(..., reduced=None)")
+        dense = False
     if not dense and system.E.shape[0]:
         from .floquet import leading_multipliers
 
+        if route is not None:
+            route["floquet"] = "arnoldi on the full model"
         return leading_multipliers(system, period, scheme, Y, warm=warm, Jf=Jf)
+    if route is not None:
+        route["floquet"] = "dense monodromy"
     ops: IntervalOperators | RadauMonodromy
     if scheme.points == "radau":  # assembled in second-order form, without M^-1
         ops = RadauMonodromy(system, period, scheme)
@@ -279,7 +309,7 @@ def periodic_orbit(
         mu = floquet_multipliers(system, period, coef,
                                  CollocationScheme(FLOQUET.intervals * k, FLOQUET.degree,
                                                    FLOQUET.points),
-                                 jacobian_samples=samples)
+                                 jacobian_samples=samples, route=info)
         stable, loss = classify_multipliers(mu)
     else:
         mu, stable, loss = np.zeros(0, complex), None, None  # not computed: unknown

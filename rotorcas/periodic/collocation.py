@@ -112,11 +112,14 @@ def stage_blocks(Jf: np.ndarray) -> np.ndarray:
 def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray) -> np.ndarray:
     """W_k = blk_k (I - CQ blk_k)^-1 of every interval (blk_k: :func:`stage_blocks` of the
     Jacobians Jf at its collocation points), so that the journal forces of a perturbation
-    are W_k times its stage journal states; from the transposed systems (d nb2 right-hand
-    sides)."""
-    blk = stage_blocks(Jf)
-    A = np.eye(CQ.shape[0])[None] - CQ[None] @ blk
-    return np.linalg.solve(A.transpose(0, 2, 1), blk.transpose(0, 2, 1)).transpose(0, 2, 1)
+    are W_k times its stage journal states; as (I - blk_k CQ)^-1 blk_k (the same matrix:
+    blk (I - CQ blk) = (I - blk CQ) blk), a system of the d nb2 forces instead of the
+    2 d nb2 states."""
+    N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
+    # blk CQ stage by stage: blk is block-diagonal, one (nb2, 2 nb2) block per stage
+    bCQ = np.einsum("kiab,ibj->kiaj", Jf, CQ.reshape(d, 2 * nb2, d * nb2))
+    A = np.eye(d * nb2)[None] - bCQ.reshape(N, d * nb2, d * nb2)
+    return np.linalg.solve(A, stage_blocks(Jf))
 
 
 class IntervalMaps:

@@ -2,7 +2,8 @@
 
 Receptances from one banded LU per harmonic against dense batched solves (1e-10), the
 leading Floquet multipliers by Arnoldi on the matrix-free monodromy against the eigenvalues
-of the dense monodromy of the same collocation (moduli to 1e-6), and the condensed static
+of the dense monodromy of the same collocation (moduli to 1e-6), the default Craig-Bampton
+route on the train against Arnoldi on the full model (1e-6), and the condensed static
 Newton against algorithm 2.4a on the full inflated system (1e-10), on the paper's example
 and on the benchmark machine (problems/industrial_train.toml, 408 reduced coordinates).
 """
@@ -71,13 +72,13 @@ def test_arnoldi_multipliers_match_the_dense_monodromy_on_the_train(train_orbit)
     assert 0.5 < abs(lead[0]) < 1.0
 
 
-def test_default_floquet_on_the_train_is_the_sparse_route(train_rotor, train_orbit):
+def test_default_floquet_on_the_train_is_the_reduced_route(train_rotor, train_orbit):
     orb = rc.periodic_orbit(train_rotor, speed=400.0, guess=train_orbit)
     assert orb.floquet_multipliers.size == 12 and orb.stable is True
-    np.testing.assert_allclose(
-        orb.floquet_multipliers,
-        floquet_multipliers(orb.system, orb.period, _journal_coef(orb), dense=False),
-        rtol=0, atol=1e-9)
+    assert orb.info["floquet"].startswith("reduced: Craig-Bampton")
+    full = floquet_multipliers(orb.system, orb.period, _journal_coef(orb), dense=False)
+    np.testing.assert_allclose(np.abs(orb.floquet_multipliers), np.abs(full), rtol=0,
+                               atol=1e-6)
 
 
 @pytest.mark.parametrize("name, speed", [("sarkar2010", 500.0), ("industrial_train", 400.0),
