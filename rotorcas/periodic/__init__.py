@@ -138,8 +138,11 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
 
 
 #: largest relative size of the upper third of the harmonics of the film Jacobians' samples
-#: for which the collocation points' Jacobians are interpolated (about the interpolation error)
-JACOBIAN_TAIL = 1e-12
+#: for which the collocation points' Jacobians are interpolated (about the interpolation
+#: error).  A random relative error of 1e-10 in the Jacobians moves the paper's leading
+#: moduli by 1e-10, two orders below the collocation's own error (about 1e-8); the paper's
+#: orbit at 500 rad/s has a tail of 2e-12
+JACOBIAN_TAIL = 1e-10
 
 
 def _interpolated_jacobians(samples: np.ndarray, w0: float, tau: np.ndarray,
