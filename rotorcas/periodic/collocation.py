@@ -109,17 +109,30 @@ def stage_blocks(Jf: np.ndarray) -> np.ndarray:
     return blk
 
 
-def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray) -> np.ndarray:
+def force_systems(CQ: np.ndarray, Jf: np.ndarray) -> np.ndarray:
+    """I - blk_k CQ of every interval (N, d nb2, d nb2): the system whose solution gives
+    the journal forces of interval k from blk_k times its stage journal states."""
+    N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
+    # blk times a matrix stage by stage: blk is block-diagonal, one (nb2, 2 nb2) per stage
+    return np.eye(d * nb2)[None] - (Jf @ CQ.reshape(d, 2 * nb2, d * nb2)[None]).reshape(
+        N, d * nb2, d * nb2)
+
+
+def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray,
+                        right: np.ndarray | None = None) -> np.ndarray:
     """W_k = blk_k (I - CQ blk_k)^-1 of every interval (blk_k: :func:`stage_blocks` of the
     Jacobians Jf at its collocation points), so that the journal forces of a perturbation
     are W_k times its stage journal states; as (I - blk_k CQ)^-1 blk_k (the same matrix:
     blk (I - CQ blk) = (I - blk CQ) blk), a system of the d nb2 forces instead of the
-    2 d nb2 states."""
+    2 d nb2 states.  With ``right`` (2 d nb2, m), W_k @ right instead, as
+    (I - blk_k CQ)^-1 (blk_k right), which never forms W_k."""
     N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
-    # blk CQ stage by stage: blk is block-diagonal, one (nb2, 2 nb2) block per stage
-    bCQ = np.einsum("kiab,ibj->kiaj", Jf, CQ.reshape(d, 2 * nb2, d * nb2))
-    A = np.eye(d * nb2)[None] - bCQ.reshape(N, d * nb2, d * nb2)
-    return np.linalg.solve(A, stage_blocks(Jf))
+    A = force_systems(CQ, Jf)
+    if right is None:
+        return np.linalg.solve(A, stage_blocks(Jf))
+    m = right.shape[1]
+    rhs = (Jf @ right.reshape(d, 2 * nb2, m)[None]).reshape(N, d * nb2, m)
+    return np.linalg.solve(A, rhs)
 
 
 class IntervalMaps:
@@ -138,8 +151,7 @@ class IntervalMaps:
 
     def transitions(self, Jf: np.ndarray) -> np.ndarray:
         """G_k = dx_{k+1}/dx_k of every interval given the force Jacobians at its points."""
-        W = condensed_jacobians(self.CQ, Jf)
-        return self.Phi_x[None] + self.Phi_F[None] @ (W @ self.CP[None])
+        return self.Phi_x[None] + self.Phi_F[None] @ condensed_jacobians(self.CQ, Jf, self.CP)
 
     def monodromy(self, Jf: np.ndarray) -> np.ndarray:
         """Product G_{N-1} ... G_0."""

@@ -26,7 +26,7 @@ import scipy.sparse.linalg as spla
 from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .collocation import CollocationScheme, _butcher, condensed_jacobians
+from .collocation import CollocationScheme, _butcher, force_systems, stage_blocks
 from .first_order import journal_jacobians
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
@@ -129,9 +129,23 @@ class SparseMonodromy:
         # the film Jacobians at the collocation points, interval by interval
         if Jf is None:
             Jf = journal_jacobians(system, Y, N, d)
-        # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx)
-        self.W = condensed_jacobians(self.CQ, Jf)
+        # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx): formed on the first product
+        # of more than a few vectors (Arnoldi makes dozens); a product or two (the guard of
+        # the reduced route) solves with I - blk CQ instead
+        self._Jf = Jf
+        self._A = force_systems(self.CQ, Jf)
+        self._W: np.ndarray | None = None
         self.matvecs = 0
+
+    def _forces(self, k: int, stages: np.ndarray) -> np.ndarray:
+        """The journal forces of interval ``k`` for its stage journal states (rows)."""
+        if self._W is None and self.matvecs < 2:
+            d, nb2, m = self.d, self.nb2, stages.shape[1]
+            rhs = (self._Jf[k] @ stages.reshape(d, 2 * nb2, m)).reshape(d * nb2, m)
+            return np.linalg.solve(self._A[k], rhs)
+        if self._W is None:
+            self._W = np.linalg.solve(self._A, stage_blocks(self._Jf))
+        return self._W[k] @ stages
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """Monodromy times ``x`` (2n,) or (2n, m).
@@ -162,7 +176,7 @@ class SparseMonodromy:
             # the real products last: numpy's complex matrix products (its OpenBLAS zgemm)
             # leave the CPU in a state that makes the next LAPACK call of scipy's OpenBLAS,
             # the banded solve, some 8 times slower; a real product clears it
-            xn = self.Phi_F @ (self.W[k] @ stages.reshape(-1, m))
+            xn = self.Phi_F @ self._forces(k, stages.reshape(-1, m))
             xn += lin * x
             xn += linear
             x = xn

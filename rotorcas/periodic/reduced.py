@@ -27,6 +27,7 @@ from dataclasses import replace
 import numpy as np
 import scipy.linalg as sla
 
+from .._cache import cached_for
 from ..dynamics.reduction import fixed_interface_basis
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
@@ -60,7 +61,9 @@ def reduced_system(system: DynamicSystem, cutoff: float) -> tuple[DynamicSystem,
     nb2 = system.E.shape[0]
     E = np.zeros((nb2, Psi.shape[1]))
     E[np.arange(nb2), np.arange(nb2)] = 1.0
-    red = replace(system, M=M, D=D, K=K, T=system.T @ Psi, E=E,
+    # T Psi once per (T, basis): every system of a model shares its T
+    T = cached_for((system.T, Psi), "T Psi", lambda: system.T @ Psi)
+    red = replace(system, M=M, D=D, K=K, T=T, E=E,
                   unbalance=Psi.T @ system.unbalance, reduction=basis.describe(system.n))
     return red, Psi
 
