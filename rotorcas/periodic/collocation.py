@@ -40,6 +40,16 @@ def _butcher(degree: int, points: str) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return butcher(degree, points)
 
 
+@functools.lru_cache(maxsize=64)
+def _butcher_eig(degree: int, points: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(lam, V, V^-1) with a = V diag(lam) V^-1 for the collocation matrix a (read-only)."""
+    lam, V = np.linalg.eig(_butcher(degree, points)[1])
+    out = (lam, V, np.linalg.inv(V))
+    for arr in out:
+        arr.flags.writeable = False
+    return out
+
+
 def butcher(degree: int, points: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Collocation points c, matrix a and weights b of Gauss-Legendre or Radau IIA collocation.
 
@@ -155,9 +165,10 @@ class IntervalMaps:
 
     def monodromy(self, Jf: np.ndarray) -> np.ndarray:
         """Product G_{N-1} ... G_0."""
-        M = np.eye(self.n2)
-        for G in self.transitions(Jf):
-            M = G @ M
+        G = self.transitions(Jf)
+        M = G[0]
+        for Gk in G[1:]:
+            M = Gk @ M
         return M
 
 
@@ -173,8 +184,7 @@ class IntervalOperators(IntervalMaps):
         w = system.speed
         # L0 = I - h (a kron A0) is block-diagonalised by the eigenvectors of a:
         # L0^-1 = (V kron I) diag((I - h lam_i A0)^-1) (V^-1 kron I), d small inverses.
-        lam, V = np.linalg.eig(a)
-        Vi = np.linalg.inv(V)
+        lam, V, Vi = _butcher_eig(int(scheme.degree), scheme.points)
         W = _shifted_inverses(fo.A0, h * lam)
         e_ch = np.exp(1j * w * c * h)
 

@@ -26,7 +26,7 @@ import scipy.sparse.linalg as spla
 from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .collocation import CollocationScheme, _butcher, force_systems, stage_blocks
+from .collocation import CollocationScheme, _butcher, _butcher_eig, force_systems, stage_blocks
 from .first_order import journal_jacobians
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
@@ -61,8 +61,8 @@ class SparseMonodromy:
         if cols is None:
             raise ValueError("the sparse monodromy needs journals that are coordinates")
         h = period / N
-        lam, V = np.linalg.eig(a)
-        self.V, self.Vi = V, np.linalg.inv(V)
+        lam, V, self.Vi = _butcher_eig(int(scheme.degree), scheme.points)
+        self.V = V
         self.shifts = h * lam
         P, M, D, K = system.sparse
         # (I - c A0)^-1 through S(c) = M + c D + c^2 K; conjugate shifts give conjugate

@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics.system import DynamicSystem
-from .collocation import CollocationScheme, IntervalMaps, _butcher
+from .collocation import CollocationScheme, IntervalMaps, _butcher, _butcher_eig
 
 __all__ = ["RadauMonodromy"]
 
@@ -49,13 +49,12 @@ class RadauMonodromy(IntervalMaps):
     def __init__(self, system: DynamicSystem, period: float, scheme: CollocationScheme) -> None:
         if scheme.points != "radau":
             raise ValueError("RadauMonodromy needs Radau IIA points")
-        c, a, _ = _butcher(int(scheme.degree), scheme.points)
+        c = _butcher(int(scheme.degree), scheme.points)[0]
         N, d = scheme.intervals, c.size
         h = period / N
         n, nb2 = system.n, system.E.shape[0]
         M, D, K, E = system.M, system.D, system.K, system.E
-        lam, V = np.linalg.eig(a)
-        Vi = np.linalg.inv(V)
+        lam, V, Vi = _butcher_eig(int(scheme.degree), scheme.points)
         # one shift of each conjugate pair (the one with Im > 0) and the real shifts
         keep = [r for r in range(d) if lam[r].imag >= 0]  # real eigenvalues: imag exactly 0
         weight = np.array([2.0 if lam[r].imag > 0 else 1.0 for r in keep])
