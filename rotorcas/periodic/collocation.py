@@ -137,12 +137,13 @@ def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray,
     2 d nb2 states.  With ``right`` (2 d nb2, m), W_k @ right instead, as
     (I - blk_k CQ)^-1 (blk_k right), which never forms W_k."""
     N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
-    A = force_systems(CQ, Jf)
+    # the small systems by their inverses: numpy's batched solve costs about 10 us per
+    # system of this size in overhead, three times its inverse and product
+    Ai = np.linalg.inv(force_systems(CQ, Jf))
     if right is None:
-        return np.linalg.solve(A, stage_blocks(Jf))
+        return Ai @ stage_blocks(Jf)
     m = right.shape[1]
-    rhs = (Jf @ right.reshape(d, 2 * nb2, m)[None]).reshape(N, d * nb2, m)
-    return np.linalg.solve(A, rhs)
+    return Ai @ (Jf @ right.reshape(d, 2 * nb2, m)[None]).reshape(N, d * nb2, m)
 
 
 class IntervalMaps:

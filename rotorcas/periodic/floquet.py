@@ -26,7 +26,13 @@ import scipy.sparse.linalg as spla
 from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .collocation import CollocationScheme, _butcher, _butcher_eig, force_systems, stage_blocks
+from .collocation import (
+    CollocationScheme,
+    _butcher,
+    _butcher_eig,
+    condensed_jacobians,
+    force_systems,
+)
 from .first_order import journal_jacobians
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
@@ -144,7 +150,7 @@ class SparseMonodromy:
             rhs = (self._Jf[k] @ stages.reshape(d, 2 * nb2, m)).reshape(d * nb2, m)
             return np.linalg.solve(self._A[k], rhs)
         if self._W is None:
-            self._W = np.linalg.solve(self._A, stage_blocks(self._Jf))
+            self._W = condensed_jacobians(self.CQ, self._Jf)
         return self._W[k] @ stages
 
     def apply(self, x: np.ndarray) -> np.ndarray:

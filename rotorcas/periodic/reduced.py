@@ -6,13 +6,17 @@ interior's fixed-interface modes below a cut-off (:func:`~rotorcas.dynamics.redu
 fixed_interface_basis`) gives a model whose size follows the bearings and the frequency band
 of the orbit, not the mesh; its dense monodromy (:class:`~rotorcas.periodic.monodromy.
 RadauMonodromy`, the same collocation as for the full model) then costs the same at any
-mesh density.  The cut-off is :data:`CUTOFF` times the orbit's highest harmonic.
+mesh density.  The cut-off is :data:`CUTOFF` times the orbit's highest harmonic; one
+residual-inertia vector per journal DOF stands in for the modes above it (without them the
+error falls slowly with the cut-off: 1e-5 on the benchmark machine's 11th multiplier with
+58 modes, 5e-7 with them).
 
 This is a modal truncation, so its error is stated and guarded:
 
-- measured against the full model's multipliers (the matrix-free Arnoldi route), the leading
-  moduli agree to 2e-7 on the benchmark machine at 100 and 408 DOFs and to 1e-9 on the
-  paper's example (tests/periodic/test_reduced_floquet.py checks 1e-6);
+- measured against the full model's multipliers (the matrix-free Arnoldi route), the 12
+  leading moduli agree to 6e-8 on the benchmark machine at 408 DOFs, 2e-8 at 100 DOFs and
+  2e-8 on the paper's example, the complex values to 5e-7, 2e-7 and 6e-7
+  (tests/periodic/test_reduced_floquet.py checks 1e-6);
 - the leading Floquet vector, lifted to the full model, must be one of its multipliers'
   vectors: its relative residual on the full matrix-free monodromy (one product) must be
   below :data:`RESIDUAL_GUARD`, else the full route is used;
