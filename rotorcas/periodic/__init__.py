@@ -97,18 +97,18 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     c = _butcher_nodes(scheme)
     h = period / scheme.intervals
     tau = (h * np.arange(scheme.intervals)[:, None] + c[None, :] * h).ravel()
-    Y = _journal_states(journal_coef, 2 * np.pi / period, tau)
     Jf = None
     if jacobian_samples is not None:
         Jf = _interpolated_jacobians(jacobian_samples, 2 * np.pi / period, tau, scheme)
+    if Jf is None:
+        Y = _journal_states(journal_coef, 2 * np.pi / period, tau)
+        Jf = journal_jacobians(system, Y, scheme.intervals, c.size)
     if reduced or (auto and not dense and reduced is None and system.E.shape[0]):
         from .floquet import LEADING
         from .reduced import reduced_multipliers
 
-        if Jf is None:
-            Jf = journal_jacobians(system, Y, scheme.intervals, c.size)
-        out = reduced_multipliers(system, period, scheme, Y, journal_coef.shape[1] - 1,
-                                  LEADING, Jf)
+        out = reduced_multipliers(system, period, scheme, Jf, journal_coef.shape[1] - 1,
+                                  LEADING)
         if out is not None:
             if route is not None:
                 route["floquet"] = "reduced: " + out[1]
@@ -123,7 +123,7 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
 
         if route is not None:
             route["floquet"] = "arnoldi on the full model"
-        return leading_multipliers(system, period, scheme, Y, warm=warm, Jf=Jf)
+        return leading_multipliers(system, period, scheme, Jf, warm=warm)
     if route is not None:
         route["floquet"] = "dense monodromy"
     ops: IntervalOperators | RadauMonodromy
@@ -131,8 +131,6 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
         ops = RadauMonodromy(system, period, scheme)
     else:
         ops = IntervalOperators(system, period, scheme)
-    if Jf is None:
-        Jf = journal_jacobians(system, Y, ops.N, ops.d)
     mu = np.linalg.eigvals(ops.monodromy(Jf))
     return mu[np.argsort(-np.abs(mu))]
 

@@ -33,7 +33,6 @@ from .collocation import (
     condensed_jacobians,
     force_systems,
 )
-from .first_order import journal_jacobians
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
 
@@ -52,14 +51,13 @@ class SparseMonodromy:
         s.
     scheme : CollocationScheme
         The collocation of the variational equation.
-    Y : ndarray (N * d, 2 nb2)
-        Journal displacements and velocities at the collocation points, interval-major.
-    Jf : ndarray (N, d, nb2, 2 nb2), optional
-        The film Jacobians at those points, if already known (else evaluated at Y).
+    Jf : ndarray (N, d, nb2, 2 nb2)
+        The film Jacobians [dF/du, dF/dv] at the collocation points, interval by interval
+        (:func:`~rotorcas.periodic.first_order.journal_jacobians`).
     """
 
     def __init__(self, system: DynamicSystem, period: float, scheme: CollocationScheme,
-                 Y: np.ndarray, Jf: np.ndarray | None = None) -> None:
+                 Jf: np.ndarray) -> None:
         c, a, b = _butcher(int(scheme.degree), scheme.points)
         N, d = scheme.intervals, c.size
         n, nb2 = system.n, system.E.shape[0]
@@ -132,9 +130,6 @@ class SparseMonodromy:
         Phi_F[0] = np.einsum("rj,r,rnf->njf", Wc, su, Z).real
         Phi_F[1] = np.einsum("rj,rnf->njf", Wc, Z).real
         self.Phi_F = Phi_F.reshape(2 * n, d * nb2)
-        # the film Jacobians at the collocation points, interval by interval
-        if Jf is None:
-            Jf = journal_jacobians(system, Y, N, d)
         # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx): formed on the first product
         # of more than a few vectors (Arnoldi makes dozens); a product or two (the guard of
         # the reduced route) solves with I - blk CQ instead
@@ -191,8 +186,7 @@ class SparseMonodromy:
 
 
 def leading_multipliers(system: DynamicSystem, period: float, scheme: CollocationScheme,
-                        Y: np.ndarray, count: int = LEADING, tol: float = 1e-10,
-                        Jf: np.ndarray | None = None,
+                        Jf: np.ndarray, count: int = LEADING, tol: float = 1e-10,
                         warm: dict[str, np.ndarray] | None = None) -> np.ndarray:
     """The ``count`` Floquet multipliers of largest modulus, by decreasing modulus, from
     ARPACK on the matrix-free :class:`SparseMonodromy`.
@@ -204,7 +198,7 @@ def leading_multipliers(system: DynamicSystem, period: float, scheme: Collocatio
     ``tol`` is ARPACK's relative accuracy of the Ritz values; with a 40-vector basis the
     benchmark machine's 12 leading multipliers need about 41 monodromy products at 1e-10
     (59 at 1e-12 with 30 vectors) and agree with the dense monodromy's to about 1e-12."""
-    op = SparseMonodromy(system, period, scheme, Y, Jf)
+    op = SparseMonodromy(system, period, scheme, Jf)
     n2 = 2 * op.n
     k = min(count, n2 - 2)
     A = spla.LinearOperator((n2, n2), matvec=op.apply, dtype=float)

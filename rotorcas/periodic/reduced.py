@@ -36,7 +36,6 @@ from ..dynamics.reduction import fixed_interface_basis
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
 from .collocation import CollocationScheme
-from .first_order import journal_jacobians
 from .monodromy import RadauMonodromy
 
 __all__ = ["CUTOFF", "NEAR_BOUNDARY", "RESIDUAL_GUARD", "reduced_multipliers",
@@ -73,8 +72,8 @@ def reduced_system(system: DynamicSystem, cutoff: float) -> tuple[DynamicSystem,
 
 
 def reduced_multipliers(system: DynamicSystem, period: float, scheme: CollocationScheme,
-                        Y: np.ndarray, harmonics: int, count: int,
-                        Jf: np.ndarray | None = None) -> tuple[np.ndarray, str] | None:
+                        Jf: np.ndarray, harmonics: int, count: int
+                        ) -> tuple[np.ndarray, str] | None:
     """The ``count`` leading multipliers from the reduced model and a description of the
     route, or None when the full model must decide (no supported interior, no real
     reduction, a leading modulus near 1, or the guard's residual too large)."""
@@ -88,8 +87,6 @@ def reduced_multipliers(system: DynamicSystem, period: float, scheme: Collocatio
     if red.n >= WORTHWHILE * system.n:
         return None
     ops = RadauMonodromy(red, period, scheme)
-    if Jf is None:
-        Jf = journal_jacobians(system, Y, ops.N, ops.d)
     Phi = ops.monodromy(Jf)
     mu = np.linalg.eigvals(Phi)
     mu = mu[np.argsort(-np.abs(mu))]
@@ -101,7 +98,7 @@ def reduced_multipliers(system: DynamicSystem, period: float, scheme: Collocatio
     nr = red.n
     vr = _eigenvector(Phi, mu[0])
     v = np.concatenate([Psi @ vr[:nr], Psi @ vr[nr:]])
-    full = SparseMonodromy(system, period, scheme, Y, Jf)
+    full = SparseMonodromy(system, period, scheme, Jf)
     Pv = full.apply(np.column_stack([v.real, v.imag]))
     res = np.linalg.norm(Pv[:, 0] + 1j * Pv[:, 1] - mu[0] * v) / (abs(mu[0]) * np.linalg.norm(v))
     if not res <= RESIDUAL_GUARD:

@@ -129,7 +129,7 @@ def test_an_unsupported_interior_goes_to_the_full_model(train_orbit):
     with pytest.raises(ModelError, match="rigid-body mode"):
         fixed_interface_basis(floppy, 3e4)
     assert red.reduced_multipliers(floppy, orb.period, rc.periodic.FLOQUET,
-                                   np.zeros((96, 24)), 12, 12) is None
+                                   np.zeros((16, 6, 12, 24)), 12, 12) is None
 
 
 def test_periodic_orbit_reports_its_floquet_route(train_orbit, paper_rotor):
