@@ -84,8 +84,9 @@ class FixedInterfaceBasis:
     """A Craig-Bampton basis of a system whose journals are coordinates.
 
     ``Psi`` (n x (nb + m + r)): columns 0..nb-1 are the constraint modes (unit displacement
-    of one journal DOF, the interior following statically), then the ``m`` fixed-interface
-    modes below ``cutoff`` (rad/s) by increasing frequency, then ``r`` residual vectors (the
+    of one journal DOF, the interior following statically), then the ``m`` lowest
+    fixed-interface modes by increasing frequency (rad/s: ``frequencies``; every one below
+    the requested ``cutoff``), then ``r`` residual vectors (the
     constraint modes' first-order inertia correction for the modes left out); the journal
     rows of Psi are ``[I 0 0]``.
     """
@@ -101,9 +102,9 @@ class FixedInterfaceBasis:
 
     def describe(self, n: int) -> str:
         nb = self.Psi.shape[1] - self.modes - self.residual
+        top = float(self.frequencies[-1]) if self.modes else 0.0
         return (f"Craig-Bampton: {nb} journal DOFs + {self.modes} fixed-interface modes "
-                f"(below {self.cutoff:.4g} rad/s) + {self.residual} residual vectors of "
-                f"{n} DOFs")
+                f"(to {top:.4g} rad/s) + {self.residual} residual vectors of {n} DOFs")
 
 
 class _InteriorModes:
@@ -135,11 +136,14 @@ class _InteriorModes:
         self.complete = i.size == 0
         self._bases: dict[int, np.ndarray] = {}
 
-    def below(self, cutoff: float) -> tuple[np.ndarray, np.ndarray]:
-        """Frequencies and shapes of every fixed-interface mode below ``cutoff``."""
+    def lowest(self, cutoff: float, count: int, most: int) -> int:
+        """How many fixed-interface modes a basis keeps: every one below ``cutoff`` and at
+        least ``count`` (fewer only if the interior has fewer), computing more as needed but
+        never more than ``most`` + 1 (the caller's budget: over it, it gives up)."""
         nI = self.i.size
-        while not self.complete and (self.w.size == 0 or self.w[-1] < cutoff):
-            k = max(32, 2 * self.w.size)
+        while not self.complete and self.w.size <= most and (
+                self.w.size < count or self.w.size == 0 or self.w[-1] < cutoff):
+            k = min(max(32, 2 * self.w.size, count), most + 1)
             if nI <= DENSE_INTERIOR or k >= nI - 1:
                 w2, phi = sla.eigh(self.Ks.toarray(), self.Mii.toarray())
                 self.complete = True
@@ -153,13 +157,17 @@ class _InteriorModes:
                     ) from err
                 o = np.argsort(w2)
                 w2, phi = w2[o], phi[:, o]
-            if w2[0] <= 0.0:
-                raise ModelError("the rotor with its journals held is not positive definite; "
-                                 "a Craig-Bampton reduction needs the interior supported")
+            # a mode far below the interior's typical frequency is a (nearly) rigid one: the
+            # static constraint modes and the reduced mass would be ill-conditioned
+            typical = float(self.Ks.diagonal().sum() / self.Mii.diagonal().sum())
+            if w2[0] <= 1e-14 * typical:
+                raise ModelError("the rotor with its journals held has a (nearly) rigid-body "
+                                 "mode; a Craig-Bampton reduction needs the interior "
+                                 "supported")
             self.w, self.phi = np.sqrt(w2), phi
+            self.w.flags.writeable = False
             self._bases.clear()  # recomputed modes may differ in sign
-        m = int(np.searchsorted(self.w, cutoff))
-        return self.w[:m], self.phi[:, :m]
+        return min(max(int(np.searchsorted(self.w, cutoff)), count), self.w.size)
 
     def basis(self, m: int) -> np.ndarray:
         """Psi with the lowest ``m`` computed fixed-interface modes (built once per m)."""
@@ -180,28 +188,33 @@ class _InteriorModes:
     def residual_vectors(self, phi: np.ndarray) -> np.ndarray:
         """The first-order inertia correction of the constraint modes for the modes left out:
         K_ii^-1 (M_ii S + M_ib), M-orthogonal to the kept modes ``phi`` and M-orthonormal
-        (independent columns only).  Without them the truncation error of the multipliers
-        falls slowly with the cut-off; with them a cut-off of 8 times the highest harmonic
-        gives the 12 leading multipliers of the benchmark machine and of the paper's example
-        within 1e-7 in modulus of the full model's."""
+        (independent columns only).  Without them the truncation error of the Floquet
+        multipliers falls slowly with the cut-off (1e-5 on the benchmark machine's 11th
+        multiplier with 58 modes; 5e-7 with them)."""
         R = self._lu.solve(self.Mii @ self.static + self.Mib)
         size = float(np.einsum("ij,ij->", R, self.Mii @ R))  # before the kept modes leave
-        R -= phi @ (phi.T @ (self.Mii @ R))
+        for _ in range(2):  # twice: one Gram-Schmidt pass leaves rounding in the kept modes
+            R -= phi @ (phi.T @ (self.Mii @ R))
         ev, U = np.linalg.eigh(R.T @ (self.Mii @ R))
         # what the kept modes already span leaves rounding noise: drop it relative to the
         # vectors' size before the projection, not after
         keep = ev > 1e-20 * size
         return R @ (U[:, keep] / np.sqrt(ev[keep]))
 
-    def matches(self, K: sp.csc_matrix) -> bool:
+    def matches(self, M: sp.csc_matrix, K: sp.csc_matrix) -> bool:
+        """Whether ``M`` and the interior rows of ``K`` are still those the modes are of (a
+        hand-built system's arrays may have been changed in place)."""
         i, b = self.i, self.b
-        return (K[i][:, i] != self.Kii).nnz == 0 and np.array_equal(K[i][:, b].toarray(),
-                                                                     self.Kib)
+        return ((M != self.M).nnz == 0 and (K[i][:, i] != self.Kii).nnz == 0
+                and np.array_equal(K[i][:, b].toarray(), self.Kib))
 
 
-def fixed_interface_basis(system: Any, cutoff: float) -> FixedInterfaceBasis:
+def fixed_interface_basis(system: Any, cutoff: float = np.inf, modes: int = 0,
+                          most: int | None = None) -> FixedInterfaceBasis:
     """The Craig-Bampton basis of ``system`` (a DynamicSystem whose journals are
-    coordinates) with every fixed-interface mode below ``cutoff`` rad/s.
+    coordinates) with every fixed-interface mode below ``cutoff`` rad/s and at least the
+    lowest ``modes`` of them (all of them if the interior has fewer); ModelError if that
+    takes more than ``most``.
 
     The interior eigenproblem (shift-invert Lanczos on the sparse interior for a large model)
     depends only on M and the interior rows of K, which the films do not touch, so it is
@@ -214,11 +227,14 @@ def fixed_interface_basis(system: Any, cutoff: float) -> FixedInterfaceBasis:
     M, K = P.csc(Mv), P.csc(Kv)
     store = cached_for(system.M, "fixed-interface modes", dict)
     key = tuple(int(c) for c in cols)
-    modes = store.get(key)
-    if modes is None or not modes.matches(K):
-        modes = _InteriorModes(M, K, np.asarray(cols))
-        store[key] = modes
-    w, _ = modes.below(cutoff)
-    Psi = modes.basis(w.size)
-    return FixedInterfaceBasis(Psi=Psi, frequencies=w, cutoff=float(cutoff),
-                               residual=Psi.shape[1] - cols.size - w.size)
+    interior = store.get(key)
+    if interior is None or not interior.matches(M, K):
+        interior = _InteriorModes(M, K, np.asarray(cols))
+        store[key] = interior
+    budget = interior.i.size if most is None else int(most)
+    m = interior.lowest(cutoff, int(modes), budget)
+    if m > budget:
+        raise ModelError(f"the basis would need more than {budget} fixed-interface modes")
+    Psi = interior.basis(m)
+    return FixedInterfaceBasis(Psi=Psi, frequencies=interior.w[:m].copy(),
+                               cutoff=float(cutoff), residual=Psi.shape[1] - cols.size - m)

@@ -6,7 +6,9 @@ interior's fixed-interface modes below a cut-off (:func:`~rotorcas.dynamics.redu
 fixed_interface_basis`) gives a model whose size follows the bearings and the frequency band
 of the orbit, not the mesh; its dense monodromy (:class:`~rotorcas.periodic.monodromy.
 RadauMonodromy`, the same collocation as for the full model) then costs the same at any
-mesh density.  The cut-off is :data:`CUTOFF` times the orbit's highest harmonic; one
+mesh density.  The cut-off is :data:`CUTOFF` times the larger of the orbit's highest
+harmonic and the highest natural frequency among the least-damped modes (a slow orbit's
+leading Floquet modes live at the rotor's frequencies, not its harmonics'); one
 residual-inertia vector per journal DOF stands in for the modes above it (without them the
 error falls slowly with the cut-off: 1e-5 on the benchmark machine's 11th multiplier with
 58 modes, 5e-7 with them).
@@ -14,13 +16,14 @@ error falls slowly with the cut-off: 1e-5 on the benchmark machine's 11th multip
 This is a modal truncation, so its error is stated and guarded:
 
 - measured against the full model's multipliers (the matrix-free Arnoldi route), the 12
-  leading moduli agree to 6e-8 on the benchmark machine at 408 DOFs, 2e-8 at 100 DOFs and
-  2e-8 on the paper's example, the complex values to 5e-7, 2e-7 and 6e-7
-  (tests/periodic/test_reduced_floquet.py checks 1e-6);
+  leading moduli agree to 6e-8 or better on the benchmark machine at 100 and 408 DOFs from
+  60 to 600 rad/s (52-72 modes), the complex values to 5e-7; on the paper's example (forced,
+  ``reduced=True``) to 6e-10 and 2e-8 (tests/periodic/test_reduced_floquet.py checks 1e-6);
 - the leading Floquet vector, lifted to the full model, must be one of its multipliers'
   vectors: its relative residual on the full matrix-free monodromy (one product) must be
-  below :data:`RESIDUAL_GUARD`, else the full route is used;
-- when the leading modulus is within :data:`NEAR_BOUNDARY` of 1, where a small error could
+  below :data:`RESIDUAL_GUARD`, else the full route is used (a basis without
+  fixed-interface modes is off by 1e-2 and fails it);
+- when a returned modulus is within :data:`NEAR_BOUNDARY` of 1, where a small error could
   change the stability verdict, the full route decides.
 """
 
@@ -32,74 +35,111 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._cache import cached_for
-from ..dynamics.reduction import fixed_interface_basis
+from ..dynamics.reduction import FixedInterfaceBasis, fixed_interface_basis
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
 from .collocation import CollocationScheme
 from .monodromy import RadauMonodromy
 
-__all__ = ["CUTOFF", "NEAR_BOUNDARY", "RESIDUAL_GUARD", "reduced_multipliers",
-           "reduced_system"]
+__all__ = ["CUTOFF", "MIN_MODES", "NEAR_BOUNDARY", "RESIDUAL_GUARD", "band_frequency",
+           "reduced_multipliers", "reduced_system"]
 
-#: fixed-interface modes below CUTOFF x (highest harmonic of the orbit) are kept
+#: fixed-interface modes below CUTOFF x max(highest harmonic, highest natural frequency of the
+#: least-damped modes) are kept
 CUTOFF = 8.0
-#: a leading modulus this close to 1 is left to the full model
+#: and at least this many
+MIN_MODES = 8
+#: a returned modulus this close to 1 is left to the full model
 NEAR_BOUNDARY = 1e-3
 #: largest relative residual of the lifted leading Floquet vector on the full monodromy
-RESIDUAL_GUARD = 1e-2
+RESIDUAL_GUARD = 1e-3
 #: the reduction is used only when it keeps fewer than this fraction of the coordinates
 WORTHWHILE = 0.9
 
 
-def reduced_system(system: DynamicSystem, cutoff: float) -> tuple[DynamicSystem, np.ndarray]:
-    """The Galerkin projection of ``system`` on its Craig-Bampton basis with every
-    fixed-interface mode below ``cutoff`` rad/s, and the basis Psi (q = Psi q_r).
+def reduced_system(system: DynamicSystem, modes: int, cutoff: float = 0.0,
+                   most: int | None = None) -> tuple[DynamicSystem, FixedInterfaceBasis]:
+    """The Galerkin projection of ``system`` on its Craig-Bampton basis with the lowest
+    ``modes`` fixed-interface modes (and every one below ``cutoff`` rad/s; ModelError over
+    ``most``), and the basis (q = basis.Psi q_r).
 
     The journals stay coordinates (the first 2 nb reduced coordinates), so the film
     Jacobians act on the reduced model unchanged."""
-    basis = fixed_interface_basis(system, cutoff)
+    basis = fixed_interface_basis(system, cutoff, modes, most)
     Psi = basis.Psi
     P, Mv, Dv, Kv = system.sparse
     M, D, K = (Psi.T @ (P.csc(v) @ Psi) for v in (Mv, Dv, Kv))
     nb2 = system.E.shape[0]
     E = np.zeros((nb2, Psi.shape[1]))
     E[np.arange(nb2), np.arange(nb2)] = 1.0
-    # T Psi once per (T, basis): every system of a model shares its T
-    T = cached_for((system.T, Psi), "T Psi", lambda: system.T @ Psi)
+
+    def lifted() -> np.ndarray:
+        T = system.T @ Psi
+        T.flags.writeable = False
+        return T
+
+    T = cached_for((system.T, Psi), "T Psi", lifted)  # every system of a model shares T
     red = replace(system, M=M, D=D, K=K, T=T, E=E,
                   unbalance=Psi.T @ system.unbalance, reduction=basis.describe(system.n))
-    return red, Psi
+    return red, basis
+
+
+def band_frequency(system: DynamicSystem, count: int) -> float:
+    """The highest damped natural frequency (rad/s) among the ``2 count`` least-damped
+    eigenvalues of the linear ``system`` (the films linearised at the equilibrium): the
+    Floquet modes with the largest multipliers live near those frequencies."""
+    n = system.n
+    MK = np.linalg.solve(system.M, np.hstack([system.K, system.D]))
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-MK[:, :n], -MK[:, n:]]])
+    lam = np.linalg.eigvals(A)
+    return float(np.abs(lam[np.argsort(-lam.real)][: 2 * count].imag).max())
 
 
 def reduced_multipliers(system: DynamicSystem, period: float, scheme: CollocationScheme,
                         Jf: np.ndarray, harmonics: int, count: int
                         ) -> tuple[np.ndarray, str] | None:
     """The ``count`` leading multipliers from the reduced model and a description of the
-    route, or None when the full model must decide (no supported interior, no real
-    reduction, a leading modulus near 1, or the guard's residual too large)."""
-    if system.journal_columns is None or harmonics < 1:
+    route, or None when the full model must decide.
+
+    The basis keeps every fixed-interface mode below :data:`CUTOFF` times the larger of
+    the orbit's highest harmonic and the :func:`band_frequency` of the reduced model (so
+    that a slow orbit keeps the modes its least-damped Floquet modes need; the cut-off is
+    raised until the reduced model's band frequency no longer raises it), and at least
+    :data:`MIN_MODES`.  None when: the scheme is not Radau IIA (the dense reduced monodromy
+    is assembled for Radau points), the interior is not supported with the journals held,
+    the basis would keep :data:`WORTHWHILE` of the coordinates, a returned modulus is within
+    :data:`NEAR_BOUNDARY` of 1, or the lifted leading Floquet vector's residual on the full
+    monodromy exceeds :data:`RESIDUAL_GUARD` (a reduction that misses it)."""
+    if scheme.points != "radau" or system.journal_columns is None or harmonics < 1:
         return None
-    w0 = 2 * np.pi / period
+    nb2 = system.E.shape[0]
+    most = int(WORTHWHILE * system.n) - 2 * nb2  # nb2 journal DOFs and <= nb2 residual vectors
+    cut = CUTOFF * harmonics * 2 * np.pi / period
     try:
-        red, Psi = reduced_system(system, CUTOFF * harmonics * w0)
+        for _ in range(4):
+            red, basis = reduced_system(system, MIN_MODES, cut, most)
+            wanted = CUTOFF * band_frequency(red, count)
+            if wanted <= cut:
+                break
+            cut = wanted
+        else:
+            return None
     except (ModelError, ConvergenceError):
         return None
     if red.n >= WORTHWHILE * system.n:
         return None
-    ops = RadauMonodromy(red, period, scheme)
-    Phi = ops.monodromy(Jf)
+    Phi = RadauMonodromy(red, period, scheme).monodromy(Jf)
     mu = np.linalg.eigvals(Phi)
     mu = mu[np.argsort(-np.abs(mu))]
-    if abs(abs(mu[0]) - 1.0) < NEAR_BOUNDARY:
+    if np.min(np.abs(np.abs(mu[:count]) - 1.0)) < NEAR_BOUNDARY:
         return None
     # the guard: the lifted leading vector against the full matrix-free monodromy
     from .floquet import SparseMonodromy
 
-    nr = red.n
+    nr, Psi = red.n, basis.Psi
     vr = _eigenvector(Phi, mu[0])
     v = np.concatenate([Psi @ vr[:nr], Psi @ vr[nr:]])
-    full = SparseMonodromy(system, period, scheme, Jf)
-    Pv = full.apply(np.column_stack([v.real, v.imag]))
+    Pv = SparseMonodromy(system, period, scheme, Jf).apply(np.column_stack([v.real, v.imag]))
     res = np.linalg.norm(Pv[:, 0] + 1j * Pv[:, 1] - mu[0] * v) / (abs(mu[0]) * np.linalg.norm(v))
     if not res <= RESIDUAL_GUARD:
         return None

@@ -4,8 +4,9 @@ Its error is measured against the full model's multipliers: the matrix-free Arno
 the benchmark machine (408 reduced coordinates) and the dense monodromy on the paper's example
 (leading moduli to 1e-6; measured 6e-8 and 2e-8).  With every interior mode kept the
 reduction is a change of coordinates, so its multipliers then equal the full model's to
-rounding.  The guards send the decision to the full model near the unit circle, when the
-lifted leading vector is not one of the full model's, and when the interior is not supported.
+rounding.  The error check grows a basis that is too small; the guards send the decision to
+the full model near the unit circle, when the lifted leading vector is not one of the full
+model's, for Legendre points and when the interior is not supported.
 """
 
 from dataclasses import replace
@@ -24,9 +25,13 @@ PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 
 
 @pytest.fixture(scope="module")
-def train_orbit():
-    rotor = rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
-    return rc.periodic_orbit(rotor, speed=400.0, floquet=False)
+def train_rotor():
+    return rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
+
+
+@pytest.fixture(scope="module")
+def train_orbit(train_rotor):
+    return rc.periodic_orbit(train_rotor, speed=400.0, floquet=False)
 
 
 def _coef(orb):
@@ -61,8 +66,8 @@ def test_reduced_route_matches_the_dense_monodromy_on_the_paper_example(paper_ro
 def test_every_interior_mode_kept_is_a_change_of_coordinates(paper_rotor):
     orb = rc.periodic_orbit(paper_rotor, speed=500.0, floquet=False)
     system, (coef, T) = orb.system, (_coef(orb), orb.period)
-    full, Psi = red.reduced_system(system, np.inf)
-    assert full.n == system.n and np.linalg.matrix_rank(Psi) == system.n
+    full, basis = red.reduced_system(system, modes=system.n)
+    assert full.n == system.n and np.linalg.matrix_rank(basis.Psi) == system.n
     mu = floquet_multipliers(full, T, coef, dense=True)
     ref = floquet_multipliers(system, T, coef, dense=True)
     np.testing.assert_allclose(mu, ref, rtol=0, atol=1e-10)
@@ -108,13 +113,72 @@ def test_near_the_unit_circle_the_full_model_decides(train_orbit, monkeypatch):
         floquet_multipliers(orb.system, orb.period, _coef(orb), reduced=True)
 
 
-def test_a_leading_vector_that_fails_the_guard_goes_to_the_full_model(train_orbit,
-                                                                      monkeypatch):
+def test_the_band_of_the_least_damped_modes_matches_the_full_model(paper_film):
+    # independent: the damped eigenvalues of the full first-order system
+    system = paper_film
+    n = system.n
+    A = np.block([[np.zeros((n, n)), np.eye(n)],
+                  [-np.linalg.solve(system.M, system.K), -np.linalg.solve(system.M, system.D)]])
+    lam = np.linalg.eigvals(A)
+    full = np.abs(lam[np.argsort(-lam.real)][:24].imag).max()
+    assert red.band_frequency(system, 12) == pytest.approx(full, rel=1e-9)
+    small, _ = red.reduced_system(system, modes=16)
+    assert red.band_frequency(small, 12) == pytest.approx(full, rel=1e-3)
+
+
+def test_a_reduction_that_misses_the_floquet_vector_goes_to_the_full_model(train_orbit,
+                                                                           monkeypatch):
     orb = train_orbit
-    monkeypatch.setattr(red, "RESIDUAL_GUARD", 0.0)
+    # no fixed-interface mode: the leading moduli are then off by 1e-2 and the lifted
+    # leading vector's residual on the full monodromy is above 1e-3
+    monkeypatch.setattr(red, "CUTOFF", 0.0)
+    monkeypatch.setattr(red, "MIN_MODES", 0)
     route: dict[str, str] = {}
-    floquet_multipliers(orb.system, orb.period, _coef(orb), route=route)
+    mu = floquet_multipliers(orb.system, orb.period, _coef(orb), route=route)
     assert route["floquet"] == "arnoldi on the full model"
+    ref = floquet_multipliers(orb.system, orb.period, _coef(orb), dense=False)
+    np.testing.assert_array_equal(mu, ref)
+
+
+@pytest.mark.parametrize("speed", [60.0, 150.0])
+def test_the_reduced_route_at_low_speeds(train_rotor, speed):
+    # a slow orbit has few harmonics: its least-damped modes, not its harmonics, set the band
+    orb = rc.periodic_orbit(train_rotor, speed=speed, floquet=False)
+    route: dict[str, str] = {}
+    mu = floquet_multipliers(orb.system, orb.period, _coef(orb), route=route)
+    assert route["floquet"].startswith("reduced: ")
+    assert int(route["floquet"].split("+ ")[1].split(" fixed")[0]) >= 40
+    ref = floquet_multipliers(orb.system, orb.period, _coef(orb), dense=False)
+    np.testing.assert_allclose(np.abs(mu), np.abs(ref), rtol=0, atol=1e-6)
+
+
+def test_legendre_points_take_the_full_route(train_orbit):
+    from rotorcas.periodic import CollocationScheme
+
+    orb = train_orbit
+    route: dict[str, str] = {}
+    scheme = CollocationScheme(16, 4, "legendre")
+    mu = floquet_multipliers(orb.system, orb.period, _coef(orb), scheme, route=route)
+    assert route["floquet"] == "arnoldi on the full model" and mu.size == 12
+
+
+def test_the_sparse_monodromy_products_with_and_without_the_formed_blocks_agree(train_orbit):
+    from rotorcas.periodic import FLOQUET, _butcher_nodes, _journal_states
+    from rotorcas.periodic.first_order import journal_jacobians
+    from rotorcas.periodic.floquet import SparseMonodromy
+
+    orb = train_orbit
+    h = orb.period / FLOQUET.intervals
+    c = _butcher_nodes(FLOQUET)
+    tau = (h * np.arange(FLOQUET.intervals)[:, None] + c[None, :] * h).ravel()
+    Y = _journal_states(_coef(orb), 2 * np.pi / orb.period, tau)
+    op = SparseMonodromy(orb.system, orb.period, FLOQUET,
+                         journal_jacobians(orb.system, Y, FLOQUET.intervals, c.size))
+    x = np.random.default_rng(3).standard_normal((2 * orb.system.n, 2))
+    first = op.apply(x)  # the first two products solve the small systems interval by interval
+    op.apply(x)
+    third = op.apply(x)  # from the third on, the formed W_k
+    np.testing.assert_allclose(third, first, rtol=0, atol=1e-10 * np.abs(first).max())
 
 
 def test_an_unsupported_interior_goes_to_the_full_model(train_orbit):
@@ -132,10 +196,9 @@ def test_an_unsupported_interior_goes_to_the_full_model(train_orbit):
                                    np.zeros((16, 6, 12, 24)), 12, 12) is None
 
 
-def test_periodic_orbit_reports_its_floquet_route(train_orbit, paper_rotor):
+def test_periodic_orbit_reports_its_floquet_route(train_rotor, train_orbit, paper_rotor):
     orb = rc.periodic_orbit(paper_rotor, speed=500.0)
     assert orb.info["floquet"] == "dense monodromy"
-    rotor = rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
-    orb = rc.periodic_orbit(rotor, speed=400.0, guess=train_orbit)
+    orb = rc.periodic_orbit(train_rotor, speed=400.0, guess=train_orbit)
     assert orb.info["floquet"].startswith("reduced: ")
     assert orb.stable is True and orb.floquet_multipliers.size == 12
