@@ -157,10 +157,14 @@ class _InteriorModes:
                     ) from err
                 o = np.argsort(w2)
                 w2, phi = w2[o], phi[:, o]
-            # a mode far below the interior's typical frequency is a (nearly) rigid one: the
-            # static constraint modes and the reduced mass would be ill-conditioned
-            typical = float(self.Ks.diagonal().sum() / self.Mii.diagonal().sum())
-            if w2[0] <= 1e-14 * typical:
+            # a mode 1e-8 times the interior's highest frequency scale or below is a (nearly)
+            # rigid one: the constraint modes and the reduced mass would be ill-conditioned.
+            # max(K_jj / M_jj) bounds the highest eigenvalue from below and does not change
+            # when the DOFs are rescaled; 1e-16 of it refuses only numerically rigid modes
+            # (a fine mesh raises the highest eigenvalue, not the lowest)
+            md = self.Mii.diagonal()
+            scale = float(np.max(self.Ks.diagonal()[md > 0] / md[md > 0], initial=0.0))
+            if w2[0] <= 1e-16 * scale:
                 raise ModelError("the rotor with its journals held has a (nearly) rigid-body "
                                  "mode; a Craig-Bampton reduction needs the interior "
                                  "supported")

@@ -124,9 +124,7 @@ def reduced_multipliers(system: DynamicSystem, period: float, scheme: Collocatio
             cut = wanted
         else:
             return None
-    except (ModelError, ConvergenceError):
-        return None
-    if red.n >= WORTHWHILE * system.n:
+    except (ModelError, ConvergenceError, np.linalg.LinAlgError):
         return None
     Phi = RadauMonodromy(red, period, scheme).monodromy(Jf)
     mu = np.linalg.eigvals(Phi)

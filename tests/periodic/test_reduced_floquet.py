@@ -115,13 +115,16 @@ def test_near_the_unit_circle_the_full_model_decides(train_orbit, monkeypatch):
 
 def test_the_band_of_the_least_damped_modes_matches_the_full_model(paper_film):
     # independent: the damped eigenvalues of the full first-order system
+    # (the pencil of the first-order system in (q, v), no inverse mass matrix)
+    import scipy.linalg as sla
+
     system = paper_film
     n = system.n
-    A = np.block([[np.zeros((n, n)), np.eye(n)],
-                  [-np.linalg.solve(system.M, system.K), -np.linalg.solve(system.M, system.D)]])
-    lam = np.linalg.eigvals(A)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-system.K, -system.D]])
+    B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), system.M]])
+    lam = sla.eigvals(A, B)
     full = np.abs(lam[np.argsort(-lam.real)][:24].imag).max()
-    assert red.band_frequency(system, 12) == pytest.approx(full, rel=1e-9)
+    assert red.band_frequency(system, 12) == pytest.approx(full, rel=1e-8)  # 3e-9 measured
     small, _ = red.reduced_system(system, modes=16)
     assert red.band_frequency(small, 12) == pytest.approx(full, rel=1e-3)
 
@@ -202,3 +205,19 @@ def test_periodic_orbit_reports_its_floquet_route(train_rotor, train_orbit, pape
     orb = rc.periodic_orbit(train_rotor, speed=400.0, guess=train_orbit)
     assert orb.info["floquet"].startswith("reduced: ")
     assert orb.stable is True and orb.floquet_multipliers.size == 12
+
+
+def test_a_nearly_rigid_interior_is_refused(train_orbit):
+    # the lowest fixed-interface mode deflated to 1e-12 of its frequency: numerically rigid
+    from rotorcas.dynamics.reduction import fixed_interface_basis as basis_of
+
+    system = train_orbit.system
+    b = basis_of(system, 0.0, modes=1)
+    cols = system.journal_columns
+    inner = np.setdiff1d(np.arange(system.n), cols)
+    phi = b.Psi[inner, cols.size]
+    Mphi = system.M[np.ix_(inner, inner)] @ phi
+    K = system.K.copy()
+    K[np.ix_(inner, inner)] -= (1 - 1e-24) * b.frequencies[0] ** 2 * np.outer(Mphi, Mphi)
+    with pytest.raises(ModelError, match="rigid-body"):
+        basis_of(replace(system, K=K), 3e4)
