@@ -1,4 +1,5 @@
-"""Shared fixtures: the paper's example and a Jeffcott rotor on short bearings."""
+"""Shared fixtures: the paper's example, a Jeffcott rotor on short bearings and the benchmark
+machine (problems/industrial_train.toml, 408 reduced coordinates) with its orbit at 400 rad/s."""
 
 from pathlib import Path
 
@@ -28,3 +29,13 @@ def paper_film(paper_rotor, paper_equilibrium):
 @pytest.fixture(scope="session")
 def paper_quadratic(paper_rotor, paper_equilibrium):
     return dynamic_system(paper_rotor, 500.0, "quadratic", paper_equilibrium)
+
+
+@pytest.fixture(scope="session")
+def train_rotor():
+    return rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
+
+
+@pytest.fixture(scope="session")
+def train_orbit(train_rotor):
+    return rc.periodic_orbit(train_rotor, speed=400.0, floquet=False)

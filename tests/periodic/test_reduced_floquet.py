@@ -10,7 +10,6 @@ model's, for Legendre points and when the interior is not supported.
 """
 
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,19 +19,6 @@ from rotorcas.dynamics.reduction import fixed_interface_basis
 from rotorcas.errors import ModelError
 from rotorcas.periodic import floquet_multipliers
 from rotorcas.periodic import reduced as red
-
-PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
-
-
-@pytest.fixture(scope="module")
-def train_rotor():
-    return rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
-
-
-@pytest.fixture(scope="module")
-def train_orbit(train_rotor):
-    return rc.periodic_orbit(train_rotor, speed=400.0, floquet=False)
-
 
 def _coef(orb):
     return (orb.coefficients @ orb.system.E.T).T

@@ -22,16 +22,6 @@ from rotorcas.periodic.fourier import dense_receptances, receptances
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 
 
-@pytest.fixture(scope="module")
-def train_rotor():
-    return rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
-
-
-@pytest.fixture(scope="module")
-def train_orbit(train_rotor):
-    return rc.periodic_orbit(train_rotor, speed=400.0, floquet=False)
-
-
 def _journal_coef(orb):
     return (orb.coefficients @ orb.system.E.T).T
 
