@@ -20,6 +20,7 @@ from rotorcas.errors import ModelError
 from rotorcas.periodic import floquet_multipliers
 from rotorcas.periodic import reduced as red
 
+
 def _coef(orb):
     return (orb.coefficients @ orb.system.E.T).T
 
