@@ -41,8 +41,8 @@ from ..errors import ConvergenceError, ModelError
 from .collocation import CollocationScheme
 from .monodromy import RadauMonodromy
 
-__all__ = ["CUTOFF", "MIN_MODES", "NEAR_BOUNDARY", "RESIDUAL_GUARD", "band_frequency",
-           "reduced_multipliers", "reduced_system"]
+__all__ = ["CUTOFF", "MAX_MODES", "MIN_MODES", "NEAR_BOUNDARY", "RESIDUAL_GUARD",
+           "band_frequency", "reduced_multipliers", "reduced_system"]
 
 #: fixed-interface modes below CUTOFF x max(highest harmonic, highest natural frequency of the
 #: least-damped modes) are kept
@@ -55,6 +55,11 @@ NEAR_BOUNDARY = 1e-3
 RESIDUAL_GUARD = 1e-3
 #: the reduction is used only when it keeps fewer than this fraction of the coordinates
 WORTHWHILE = 0.9
+#: and at most this many fixed-interface modes: the dense monodromy of a larger basis costs
+#: more than Arnoldi on the full model of a few hundred DOFs (and a rotor without structural
+#: damping, whose high interior modes all count as least damped, stops here after one
+#: bounded Lanczos run)
+MAX_MODES = 100
 
 
 def reduced_system(system: DynamicSystem, modes: int, cutoff: float = 0.0,
@@ -107,13 +112,15 @@ def reduced_multipliers(system: DynamicSystem, period: float, scheme: Collocatio
     raised until the reduced model's band frequency no longer raises it), and at least
     :data:`MIN_MODES`.  None when: the scheme is not Radau IIA (the dense reduced monodromy
     is assembled for Radau points), the interior is not supported with the journals held,
-    the basis would keep :data:`WORTHWHILE` of the coordinates, a returned modulus is within
+    the basis would keep :data:`WORTHWHILE` of the coordinates or more than
+    :data:`MAX_MODES` modes, a returned modulus is within
     :data:`NEAR_BOUNDARY` of 1, or the lifted leading Floquet vector's residual on the full
     monodromy exceeds :data:`RESIDUAL_GUARD` (a reduction that misses it)."""
     if scheme.points != "radau" or system.journal_columns is None or harmonics < 1:
         return None
     nb2 = system.E.shape[0]
-    most = int(WORTHWHILE * system.n) - 2 * nb2  # nb2 journal DOFs and <= nb2 residual vectors
+    # nb2 journal DOFs and <= nb2 residual vectors besides the modes
+    most = min(int(WORTHWHILE * system.n) - 2 * nb2, MAX_MODES)
     cut = CUTOFF * harmonics * 2 * np.pi / period
     try:
         for _ in range(4):

@@ -208,3 +208,13 @@ def test_a_nearly_rigid_interior_is_refused(train_orbit):
     K[np.ix_(inner, inner)] -= (1 - 1e-24) * b.frequencies[0] ** 2 * np.outer(Mphi, Mphi)
     with pytest.raises(ModelError, match="rigid-body"):
         basis_of(replace(system, K=K), 3e4)
+
+
+def test_a_basis_over_the_mode_budget_goes_to_the_full_model(train_orbit, monkeypatch):
+    orb = train_orbit
+    monkeypatch.setattr(red, "MAX_MODES", 20)  # the train at 400 rad/s needs 58
+    route: dict[str, str] = {}
+    mu = floquet_multipliers(orb.system, orb.period, _coef(orb), route=route)
+    assert route["floquet"] == "arnoldi on the full model"
+    np.testing.assert_array_equal(
+        mu, floquet_multipliers(orb.system, orb.period, _coef(orb), dense=False))
