@@ -40,22 +40,11 @@ def craig_bampton(M: np.ndarray, K: np.ndarray, E: np.ndarray, modes: int
     i = np.setdiff1d(np.arange(n), b)
     if modes > i.size:
         raise ModelError(f"modes={modes} exceeds the {i.size} interior DOFs")
-    Kii, Kib = K[np.ix_(i, i)], K[np.ix_(i, b)]
-    Mii = M[np.ix_(i, i)]
-    try:
-        static = -np.linalg.solve(Kii, Kib)
-    except np.linalg.LinAlgError:
-        raise ModelError(
-            "the rotor with its journals held has a rigid-body mode; a Craig-Bampton reduction "
-            "needs the interior supported"
-        ) from None
-    w2, phi = sla.eigh(0.5 * (Kii + Kii.T), Mii, subset_by_index=[0, modes - 1]) if modes else (
-        np.zeros(0), np.zeros((i.size, 0)))
-    Psi = np.zeros((n, b.size + modes))
-    Psi[b, : b.size] = np.eye(b.size)
-    Psi[np.ix_(i, np.arange(b.size))] = static
-    Psi[np.ix_(i, b.size + np.arange(modes))] = phi
-    top = float(np.sqrt(w2[-1])) if modes else 0.0
+    interior = _InteriorModes(sp.csc_matrix(M), sp.csc_matrix(K), b)
+    if modes:
+        interior.lowest(0.0, modes, modes)
+    Psi = interior.basis(modes, residual=False)
+    top = float(interior.w[modes - 1]) if modes else 0.0
     return Psi, (f"Craig-Bampton: {b.size} journal DOFs + {modes} fixed-interface modes "
                  f"(up to {top:.4g} rad/s) of {n} DOFs")
 
@@ -86,14 +75,13 @@ class FixedInterfaceBasis:
     ``Psi`` (n x (nb + m + r)): columns 0..nb-1 are the constraint modes (unit displacement
     of one journal DOF, the interior following statically), then the ``m`` lowest
     fixed-interface modes by increasing frequency (rad/s: ``frequencies``; every one below
-    the requested ``cutoff``), then ``r`` residual vectors (the
+    the cut-off :func:`fixed_interface_basis` was asked for), then ``r`` residual vectors (the
     constraint modes' first-order inertia correction for the modes left out); the journal
     rows of Psi are ``[I 0 0]``.
     """
 
     Psi: np.ndarray
     frequencies: np.ndarray
-    cutoff: float
     residual: int
 
     @property
@@ -134,7 +122,7 @@ class _InteriorModes:
         self.w = np.zeros(0)
         self.phi = np.zeros((i.size, 0))
         self.complete = i.size == 0
-        self._bases: dict[int, np.ndarray] = {}
+        self._bases: dict[tuple[int, bool], np.ndarray] = {}
 
     def lowest(self, cutoff: float, count: int, most: int) -> int:
         """How many fixed-interface modes a basis keeps: every one below ``cutoff`` and at
@@ -173,12 +161,13 @@ class _InteriorModes:
             self._bases.clear()  # recomputed modes may differ in sign
         return min(max(int(np.searchsorted(self.w, cutoff)), count), self.w.size)
 
-    def basis(self, m: int) -> np.ndarray:
-        """Psi with the lowest ``m`` computed fixed-interface modes (built once per m)."""
-        Psi = self._bases.get(m)
+    def basis(self, m: int, residual: bool = True) -> np.ndarray:
+        """Psi with the lowest ``m`` computed fixed-interface modes and, with ``residual``,
+        the :meth:`residual_vectors` (built once per m and choice)."""
+        Psi = self._bases.get((m, residual))
         if Psi is None:
             phi = self.phi[:, :m]
-            R = self.residual_vectors(phi)
+            R = self.residual_vectors(phi) if residual else np.zeros((self.i.size, 0))
             n, nb, i = self.M.shape[0], self.b.size, self.i
             Psi = np.zeros((n, nb + m + R.shape[1]))
             Psi[self.b, np.arange(nb)] = 1.0
@@ -186,7 +175,7 @@ class _InteriorModes:
             Psi[np.ix_(i, nb + np.arange(m))] = phi
             Psi[np.ix_(i, nb + m + np.arange(R.shape[1]))] = R
             Psi.flags.writeable = False
-            self._bases[m] = Psi
+            self._bases[(m, residual)] = Psi
         return Psi
 
     def residual_vectors(self, phi: np.ndarray) -> np.ndarray:
@@ -241,4 +230,4 @@ def fixed_interface_basis(system: Any, cutoff: float = np.inf, modes: int = 0,
         raise ModelError(f"the basis would need more than {budget} fixed-interface modes")
     Psi = interior.basis(m)
     return FixedInterfaceBasis(Psi=Psi, frequencies=interior.w[:m].copy(),
-                               cutoff=float(cutoff), residual=Psi.shape[1] - cols.size - m)
+                               residual=Psi.shape[1] - cols.size - m)
