@@ -77,9 +77,10 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
     Arnoldi on the matrix-free monodromy of the full model (:mod:`rotorcas.periodic.floquet`,
     O(n) per product).  ``dense=None`` (default): dense below :data:`DENSE_BELOW`
     coordinates; above, the leading ones from the Craig-Bampton reduction
-    (:mod:`rotorcas.periodic.reduced`: a cost that does not grow with the mesh, moduli
-    within about 2e-7 of the full model's) unless ``reduced=False``, and by Arnoldi when the
-    reduction does not apply or its guard sends the decision to the full model.
+    (:mod:`rotorcas.periodic.reduced`: a cost that does not grow with the mesh, leading
+    moduli within 6e-8 of the full model's on the benchmark machine) unless
+    ``reduced=False``, and by Arnoldi when the reduction does not apply or its guards send
+    the decision to the full model.
     ``reduced=True`` asks for the reduced route (ModelError if it cannot serve).  ``warm``
     carries the Arnoldi start from one orbit to the next along a branch; ``route``, a dict,
     receives under "floquet" the route taken.
@@ -114,9 +115,11 @@ def floquet_multipliers(system: DynamicSystem, period: float, journal_coef: np.n
                 route["floquet"] = "reduced: " + out[1]
             return out[0]
         if reduced:
-            raise ModelError("the Craig-Bampton route cannot serve this orbit (no supported "
-                             "interior, no real reduction, or a multiplier near the unit "
-                             "circle); use floquet_multipliers(..., reduced=None)")
+            raise ModelError("the Craig-Bampton route cannot serve this orbit (Legendre "
+                             "points, no supported interior, a basis over its budget, a "
+                             "multiplier near the unit circle, or a leading vector that "
+                             "fails the residual check on the full model); use "
+                             "floquet_multipliers(..., reduced=None)")
         dense = False
     if not dense and system.E.shape[0]:
         from .floquet import leading_multipliers

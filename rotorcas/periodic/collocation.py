@@ -128,18 +128,19 @@ def force_systems(CQ: np.ndarray, Jf: np.ndarray) -> np.ndarray:
         N, d * nb2, d * nb2)
 
 
-def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray,
-                        right: np.ndarray | None = None) -> np.ndarray:
+def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray, right: np.ndarray | None = None,
+                        systems: np.ndarray | None = None) -> np.ndarray:
     """W_k = blk_k (I - CQ blk_k)^-1 of every interval (blk_k: :func:`stage_blocks` of the
     Jacobians Jf at its collocation points), so that the journal forces of a perturbation
     are W_k times its stage journal states; as (I - blk_k CQ)^-1 blk_k (the same matrix:
     blk (I - CQ blk) = (I - blk CQ) blk), a system of the d nb2 forces instead of the
     2 d nb2 states.  With ``right`` (2 d nb2, m), W_k @ right instead, as
-    (I - blk_k CQ)^-1 (blk_k right), which never forms W_k."""
+    (I - blk_k CQ)^-1 (blk_k right), which never forms W_k.  ``systems``: the
+    :func:`force_systems` of CQ and Jf, when the caller already has them."""
     N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
     # the small systems by their inverses: numpy's batched solve costs about 10 us per
     # system of this size in overhead, three times its inverse and product
-    Ai = np.linalg.inv(force_systems(CQ, Jf))
+    Ai = np.linalg.inv(force_systems(CQ, Jf) if systems is None else systems)
     if right is None:
         return Ai @ stage_blocks(Jf)
     m = right.shape[1]

@@ -145,7 +145,7 @@ class SparseMonodromy:
             rhs = (self._Jf[k] @ stages.reshape(d, 2 * nb2, m)).reshape(d * nb2, m)
             return np.linalg.solve(self._A[k], rhs)
         if self._W is None:
-            self._W = condensed_jacobians(self.CQ, self._Jf)
+            self._W = condensed_jacobians(self.CQ, self._Jf, systems=self._A)
         return self._W[k] @ stages
 
     def apply(self, x: np.ndarray) -> np.ndarray:

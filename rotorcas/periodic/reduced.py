@@ -39,6 +39,7 @@ from ..dynamics.reduction import FixedInterfaceBasis, fixed_interface_basis
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
 from .collocation import CollocationScheme
+from .first_order import FirstOrder
 from .monodromy import RadauMonodromy
 
 __all__ = ["CUTOFF", "MAX_MODES", "MIN_MODES", "NEAR_BOUNDARY", "RESIDUAL_GUARD",
@@ -93,10 +94,7 @@ def band_frequency(system: DynamicSystem, count: int) -> float:
     """The highest damped natural frequency (rad/s) among the ``2 count`` least-damped
     eigenvalues of the linear ``system`` (the films linearised at the equilibrium): the
     Floquet modes with the largest multipliers live near those frequencies."""
-    n = system.n
-    MK = np.linalg.solve(system.M, np.hstack([system.K, system.D]))
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-MK[:, :n], -MK[:, n:]]])
-    lam = np.linalg.eigvals(A)
+    lam = np.linalg.eigvals(FirstOrder.of(system).A0)
     return float(np.abs(lam[np.argsort(-lam.real)][: 2 * count].imag).max())
 
 
