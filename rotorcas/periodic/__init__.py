@@ -15,11 +15,12 @@ monodromy (banded solves, :mod:`rotorcas.periodic.floquet`) from 60 reduced coor
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 import numpy as np
 
-from .._validate import choice, fmt, positive
+from .._validate import choice, finite, fmt, positive
 from ..dynamics.system import DynamicSystem, dynamic_system
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
@@ -28,6 +29,9 @@ from .first_order import journal_jacobians
 from .fourier import FourierOperators, harmonic_amplitudes, harmonic_tail, solve_fourier
 from .monodromy import RadauMonodromy
 from .orbit import PeriodicOrbit, classify_multipliers, fourier_series
+from .robust import Outcome, outcome_info
+
+log = logging.getLogger(__name__)
 
 __all__ = [
     "CollocationScheme",
@@ -56,6 +60,23 @@ def _journal_states(coef: np.ndarray, w0: float, t: np.ndarray) -> np.ndarray:
 #: stop the Newton of a harmonic count early once its orbit surely needs more harmonics
 #: (False: converge at every count, the reference path of the tests)
 EARLY_GROWTH = True
+
+#: the automatic harmonic count grows to at most this many harmonics, and at most so many
+#: that the dense Newton matrix has MAX_UNKNOWNS rows (2 nb (2H + 1)): an orbit pressed
+#: hard against its film (the paper's rotor at x3 unbalance and its fold, eps 0.92) needs
+#: 190-260 harmonics for a tail of 1e-7
+MAX_HARMONICS = 256
+MAX_UNKNOWNS = 3100
+#: at the cap, a tail up to this is accepted (with a warning, info["harmonics_capped"]);
+#: beyond it the series has not converged and the solve fails
+CAPPED_TAIL = 1e-5
+
+
+def max_harmonics(nb2: int, period_multiple: int = 1) -> int:
+    """The largest automatic harmonic count for ``nb2`` journal coordinates."""
+    by_size = (MAX_UNKNOWNS // max(nb2, 1) - 1) // 2
+    return max(min(MAX_HARMONICS * period_multiple, by_size), 8 * period_multiple)
+
 
 #: below this many reduced coordinates the dense monodromy is cheaper than Arnoldi
 DENSE_BELOW = 60
@@ -240,6 +261,24 @@ def periodic_orbit(
     Returns
     -------
     PeriodicOrbit
+        ``info["path"]`` says how the Fourier solve reached it: ``"direct"`` (damped Newton
+        from the linear response or ``guess``; ``info["path_notes"]`` records a first
+        iterate scaled into the bore, which near a critical speed the linear response is
+        not) or ``"unbalance homotopy (n points)"``: the orbit followed from the static
+        equilibrium as the unbalance grows to its value (pseudo-arclength, so round the
+        folds of a jump), when the direct Newton fails.  Collocation starts from the
+        Fourier orbit (``info["start"]``).
+
+    Raises
+    ------
+    ConvergenceError
+        When no periodic orbit is reached, with the kind of absence and its evidence:
+        ``status="wall"`` (a journal reaches its bore on the way from the equilibrium,
+        with the eccentricity and the unbalance fraction), ``"turned back"`` (no
+        synchronous orbit connected to the equilibrium at this unbalance) or
+        ``"stalled"``, each with the leading Floquet multipliers of the last orbit on the
+        path (a complex pair outside the unit circle: past a Neimark-Sacker point);
+        ``"harmonics"`` when the series has not converged at the cap of harmonics.
 
     Examples
     --------
@@ -256,42 +295,56 @@ def periodic_orbit(
     positive("tol", tol)
     if not isinstance(period_multiple, int | np.integer) or period_multiple < 1:
         raise ModelError(f"period_multiple must be a positive integer, got {fmt(period_multiple)}")
+    if not 0.0 < finite("harmonic_tol", harmonic_tol) < 1.0:
+        raise ModelError(f"harmonic_tol must be in (0, 1) (the relative size of the upper "
+                         f"half of the spectrum), got {fmt(harmonic_tol)}")
     system = _as_system(rotor, speed, nonlinearity, equilibrium)
     k = int(period_multiple)
+    if harmonics is not None:
+        _check_harmonics(harmonics, k, system.E.shape[0])
     period = k * 2 * np.pi / system.speed
     info: dict[str, Any] = {}
     if method == "fourier":
         H = harmonics if harmonics is not None else max(8, 2 * k)
+        H_max = max_harmonics(system.E.shape[0], k)
         U0 = None
         if guess is not None:
             U0 = _guess_samples(guess, system, k, H)
         Q: np.ndarray | None
         ops = None
+        out = Outcome()
         while True:
             if solver == "ipopt":
                 from .ipopt import solve_fourier_ipopt
 
                 Q, U, it, res, ops = solve_fourier_ipopt(system, k, H, U0, tol)
             else:
-                # below H = 128 a Newton that is sure to need more harmonics stops early
-                early = EARLY_GROWTH and harmonics is None and H < 128
+                # below H_max a Newton that is sure to need more harmonics stops early
+                early = EARLY_GROWTH and harmonics is None and H < H_max
                 grow = harmonic_tol if early else None
                 Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow,
-                                                   reuse=ops)
+                                                   reuse=ops, report=out)
             coef = _journal_coefficients(U)
             tail = harmonic_tail(harmonic_amplitudes(U))
-            if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= 128):
+            if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= H_max):
                 break
-            H_next = min(128, (3 * H + 1) // 2)
+            H_next = min(H_max, (3 * H + 1) // 2)
             U0 = _resample(coef, ops.w0, 2 * H_next + 1)
             H = H_next
-        if harmonics is None and tail > harmonic_tol:
+        if harmonics is None and tail > max(harmonic_tol, CAPPED_TAIL):
             raise ConvergenceError(
-                f"the harmonic series has not converged at H=128 (tail {tail:.2g} > "
+                f"the harmonic series has not converged at H={H} (tail {tail:.2g} > "
                 f"{harmonic_tol:g}); the orbit may be non-smooth or quasi-periodic",
                 solver="fourier", status="harmonics")
+        if harmonics is None and tail > harmonic_tol:
+            # pressed hard against its film the orbit is smooth but sharp: at the cap its
+            # truncation error (about the tail) is still far below engineering accuracy
+            log.warning("periodic orbit at %.6g rad/s: harmonic tail %.2g at the cap of %d "
+                        "harmonics, above harmonic_tol=%g; the orbit is accurate to about "
+                        "the tail", system.speed, tail, H, harmonic_tol)
+            info["harmonics_capped"] = True
         info.update(iterations=it, residual=res, harmonics=H, harmonic_tail=tail,
-                    solver=solver)
+                    solver=solver, **outcome_info(out))
         if Q is None:  # cannot happen: the loop ends on a converged solve
             raise ConvergenceError("the Fourier solve ended without an orbit", solver="fourier",
                                    status="internal")
@@ -299,8 +352,28 @@ def periodic_orbit(
         samples = ops.jacobian_samples(U) if floquet else None
     else:
         scheme = CollocationScheme(intervals, degree, points)
+        if guess is None:
+            # the Fourier orbit is the best first iterate there is: inside the bore, on the
+            # right branch, and cheap; the linear response (scaled into the bore) only if
+            # the Fourier solve has no answer either
+            try:
+                guess = periodic_orbit(system, method="fourier", period_multiple=k,
+                                       floquet=False, tol=tol)
+                info["start"] = "fourier orbit"
+            except ConvergenceError as err:
+                info["start"] = f"linear response (the Fourier solve failed: {err})"
         x0 = _collocation_guess(system, period, scheme, guess)
-        x, _, _, it, _ = solve_collocation(system, period, scheme, x0, tol)
+        states = None
+        if guess is not None:
+            g, E = guess, system.E
+
+            def states(t: np.ndarray) -> np.ndarray:
+                tt = t * system.speed / g.speed  # the same unbalance angle
+                return np.concatenate([g.q(tt) @ E.T, g.qdot(tt) @ E.T * (system.speed / g.speed)],
+                                      axis=1)
+
+        x, _, _, it, _ = solve_collocation(system, period, scheme, x0, tol,
+                                           journal_states=states)
         n = system.n
         coefficients = (np.fft.fft(x[:, :n], axis=0) / scheme.intervals)[
             : scheme.intervals // 2 + 1]
@@ -320,6 +393,23 @@ def periodic_orbit(
     return PeriodicOrbit(speed=system.speed, period=period, period_multiple=k, method=method,
                          coefficients=coefficients, floquet_multipliers=mu, stable=stable,
                          stability_loss=loss, system=system, info=info)
+
+
+#: an explicit harmonic count is refused beyond this many Newton unknowns, 2 nb (2H + 1):
+#: the dense Newton matrix would take more than 1 GiB
+MAX_EXPLICIT_UNKNOWNS = 11000
+
+
+def _check_harmonics(harmonics: Any, k: int, nb2: int) -> None:
+    if not isinstance(harmonics, int | np.integer) or isinstance(harmonics, bool):
+        raise ModelError(f"harmonics must be an integer, got {fmt(harmonics)}")
+    top = (MAX_EXPLICIT_UNKNOWNS // max(nb2, 1) - 1) // 2
+    if not k <= harmonics <= top:
+        raise ModelError(
+            f"harmonics must be an integer in [{k}, {top}] (at least the forcing harmonic "
+            f"{k}; at most so many that the dense Newton matrix stays under 1 GiB with "
+            f"{nb2 // 2} journal(s)), got {fmt(harmonics)}; or leave it out to choose it by "
+            "harmonic_tol")
 
 
 def _resample(coef: np.ndarray, w0: float, N: int) -> np.ndarray:

@@ -18,9 +18,8 @@ import numpy as np
 
 from ..dynamics.journal import JournalParameters
 from ..dynamics.system import DynamicSystem
-from ..equilibrium.common import step_to_boundary
-from ..errors import ConvergenceError
 from .first_order import evaluate, force_kernel
+from .robust import Limit, Outcome, solve_robust
 
 __all__ = ["FourierOperators", "dense_receptances", "harmonic_amplitudes", "harmonic_tail",
            "receptances", "solve_fourier"]
@@ -113,13 +112,14 @@ class FourierOperators:
         # (U, F, Ju, Jv) of the last residual: the forces and Jacobians at the solution
         self._last: tuple[np.ndarray, ...] | None = None
 
-    def residual(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """R(U) (vec, sample-major) and dR/dU."""
+    def residual(self, U: np.ndarray, load: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        """R(U) (vec, sample-major) and dR/dU, with the unbalance scaled by ``load`` (the
+        homotopy parameter of :mod:`rotorcas.periodic.robust`; 1 is the rotor's own)."""
         V = U @ self.Dt.T
         F, Ju, Jv = evaluate(self.kernel, U, V, self.system.p)
         self._last = (U.copy(), F, Ju, Jv)
         nb2, N = self.nb2, self.N
-        R = U.T.ravel() - self.L @ F.T.ravel() - self.U_unb.T.ravel()
+        R = U.T.ravel() - self.L @ F.T.ravel() - load * self.U_unb.T.ravel()
         # dF/dU: block diagonal in the displacements, and through U' = U Dt^T the velocity
         # Jacobians spread along the rows of Dt: block (j, l) = Ju_j delta_jl + Jv_j Dt[j, l].
         # L dF from that structure: N small products and one with Dt, not the dense
@@ -153,13 +153,13 @@ class FourierOperators:
         return Q
 
 
-def _journal_limit(system: DynamicSystem) -> tuple[np.ndarray, np.ndarray] | None:
+def _journal_limit(system: DynamicSystem) -> Limit | None:
     """Static journal positions and clearances, for keeping film iterates inside the bore."""
     if system.nonlinearity != "film" or system.model is None:
         return None
     s0 = JournalParameters.positions(system.p)
     clear = np.array([brg.clearance for _, _, brg in system.model.bearings])
-    return s0, clear
+    return Limit(s0, clear)
 
 
 def harmonic_amplitudes(U: np.ndarray) -> np.ndarray:
@@ -186,8 +186,16 @@ def solve_fourier(
     max_iter: int = 50,
     grow_above: float | None = None,
     reuse: FourierOperators | None = None,
+    report: Outcome | None = None,
 ) -> tuple[np.ndarray | None, np.ndarray, int, float, FourierOperators]:
     """Newton on the journal samples.  Returns ``(Q, U, iterations, residual, operators)``.
+
+    The Newton is globalised (:func:`~rotorcas.periodic.robust.damped_newton`: no step into
+    NaN or out of the bore), starts from ``U0`` or the linear response scaled into the bore,
+    and when it fails the orbit is followed from the static equilibrium by homotopy in the
+    unbalance (:func:`~rotorcas.periodic.robust.unbalance_homotopy`); ``report`` (an
+    :class:`~rotorcas.periodic.robust.Outcome`) receives the path taken.  Raises
+    ConvergenceError, saying why, when neither reaches the orbit.
 
     With ``grow_above``, Newton stops early, returning ``Q = None`` and the next iterate,
     once the harmonic tail of the orbit it converges to (see :func:`harmonic_tail`) is
@@ -197,37 +205,11 @@ def solve_fourier(
     converges quadratically).  ``reuse``: see :class:`FourierOperators`.
     """
     ops = FourierOperators(system, period_multiple, H, reuse)
-    U = ops.U_unb.copy() if U0 is None else np.asarray(U0, dtype=float).copy()
-    limit = _journal_limit(system)
-    nb2, N = ops.nb2, ops.N
-    if nb2 == 0:
+    out = report if report is not None else Outcome()
+    if ops.nb2 == 0:
+        U = ops.U_unb.copy() if U0 is None else np.asarray(U0, dtype=float).copy()
+        out.iterations, out.residual = 0, 0.0
         return ops.coefficients(U), U, 0, 0.0, ops
-    R, J = ops.residual(U)
-    for it in range(1, max_iter + 1):
-        scale = max(np.abs(U).max(), np.abs(ops.U_unb).max(), 1e-300)
-        if np.abs(R).max() <= tol * scale:
-            return ops.coefficients(U), U, it - 1, float(np.abs(R).max()), ops
-        dU = np.linalg.solve(J, -R).reshape(N, nb2).T
-        if grow_above is not None:
-            amp, err = harmonic_amplitudes(U), 2 * np.abs(dU).max()
-            low = float((amp[H // 2 :].max() - err) / (amp.max() + err)) if amp.size else 0.0
-            if low > grow_above:
-                return None, U + dU, it, float(np.abs(R).max()), ops
-        alpha = 1.0
-        if limit is not None:
-            s0, clear = limit
-            alpha = step_to_boundary(s0[:, None] + U, dU, clear)
-        norm0 = np.abs(R).max()
-        for _ in range(40):
-            R_new, J_new = ops.residual(U + alpha * dU)
-            if np.abs(R_new).max() < (1 - 1e-4 * alpha) * norm0:
-                break
-            alpha *= 0.5
-        else:
-            break
-        U, R, J = U + alpha * dU, R_new, J_new
-    raise ConvergenceError(
-        f"the Fourier periodic solve did not converge (residual {np.abs(R).max():.3g} m after "
-        f"{max_iter} Newton iterations at {system.speed:g} rad/s); the response may have no "
-        "nearby periodic orbit: try method='collocation', another guess or more harmonics",
-        solver="newton", status="not converged")
+    Q, U = solve_robust(ops, U0, tol, max_iter, _journal_limit(system), grow_above, out)
+    coef = None if Q is None else ops.coefficients(U)
+    return coef, U, out.iterations, out.residual, ops

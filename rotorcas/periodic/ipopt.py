@@ -35,7 +35,7 @@ def solve_fourier_ipopt(
     g, lbg, ubg = [R], [np.zeros(nb2 * N)], [np.zeros(nb2 * N)]
     limit = _journal_limit(system)
     if limit is not None:
-        s0, clear = limit
+        s0, clear = limit.s0, limit.clearance
         for j in range(nb2 // 2):
             pos = U[2 * j : 2 * j + 2, :] + ca.DM(s0[2 * j : 2 * j + 2])
             g.append(ca.vec(ca.sum1(pos**2)) / clear[j] ** 2)
