@@ -19,6 +19,7 @@ linearisation gives the monodromy of an orbit found by any other method.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -238,6 +239,25 @@ class IntervalOperators(IntervalMaps):
         return np.real(np.exp(1j * self.speed * self.t)[:, None] * self.CRg[None, :])
 
 
+def static_force(system: DynamicSystem) -> float:
+    """Largest static film force of the system's journals, N (0 without films)."""
+    from ..dynamics.journal import JournalParameters as JP
+
+    if not system.p.size:
+        return 0.0
+    return float(np.abs(system.p.reshape(-1, JP.SIZE)[:, JP.SLOTS["force"]]).max())
+
+
+def roundoff_floor(ops: IntervalOperators, G: np.ndarray, F: np.ndarray, other: float) -> float:
+    """What the arithmetic can reach in a residual with the term F @ G.T: the dynamic film
+    force is the difference F(u0 + u) - F0 of two forces of the static load's size, so it
+    carries a round-off of a few ulps of F0 whatever its own size (at low speed or small
+    unbalance it is far smaller than F0), and G maps that into the residual."""
+    f = static_force(ops.system) + (np.abs(F).max() if F.size else 0.0)
+    g = np.abs(G).sum(axis=1).max() if G.size else 0.0
+    return float(64 * np.finfo(float).eps * (g * f + other))
+
+
 def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forcing: np.ndarray,
                      tol: float, max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Solve the condensed interval equations for Y given the boundary states x (N, n2)."""
@@ -245,17 +265,34 @@ def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forci
     if nb2 == 0:  # a linear rotor: nothing to solve inside the intervals
         return (Y, *ops.forces(Y))
     lin = x @ ops.CP.T + forcing
+    from .fourier import _journal_limit
+
+    limit = _journal_limit(ops.system)
     for _ in range(max_iter):
         F, Jf = ops.forces(Y)
         R = Y.reshape(N, -1) - lin - F.reshape(N, -1) @ ops.CQ.T
         scale = max(np.abs(Y).max(), 1e-300)
-        if np.abs(R).max() <= tol * scale:
+        if not np.all(np.isfinite(R)):
+            break
+        floor = roundoff_floor(ops, ops.CQ, F, np.abs(lin).max())
+        if np.abs(R).max() <= max(tol * scale, floor):
             return Y, F, Jf
         blk = stage_blocks(Jf)
         A = np.eye(d * 2 * nb2)[None] - ops.CQ[None] @ blk
-        Y = Y - np.linalg.solve(A, R[..., None])[..., 0].reshape(Y.shape)
-    raise ConvergenceError("the collocation interval equations did not converge",
-                           solver="newton", status="interval newton max_iter")
+        dY = np.linalg.solve(A, R[..., None])[..., 0].reshape(Y.shape)
+        if limit is not None:  # no step out of the bore (the film force is undefined there)
+            u, du = Y[..., :nb2].reshape(-1, nb2).T, dY[..., :nb2].reshape(-1, nb2).T
+            dY = limit.step(u, -du) * dY
+        Y = Y - dY
+        # R is the small difference of large terms (the linear part and the condensed film
+        # forces cancel), so its round-off floor can lie above tol; the Newton correction
+        # measures Y's error directly: once it is below tol, Y is converged (quadratically,
+        # its remaining error is of the order of the correction squared)
+        if np.abs(dY).max() <= tol * scale:
+            return (Y, *ops.forces(Y))
+    raise ConvergenceError("the collocation interval equations did not converge (a journal "
+                           "state left the bore or the interval Newton stalled); try more "
+                           "intervals", solver="newton", status="interval newton max_iter")
 
 
 def solve_collocation(
@@ -265,8 +302,13 @@ def solve_collocation(
     x0: np.ndarray,
     tol: float = 1e-11,
     max_iter: int = 50,
+    journal_states: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, IntervalOperators]:
     """Periodic collocation solution from the boundary-state guess ``x0`` (N, 2n).
+
+    ``journal_states(t)``, optional: the guess's journal states (u, u') at times t,
+    (len(t), 2 nb2), the first iterate of the stage unknowns (without it, the linear
+    prediction from x0, which ignores the film and can lie outside the bore).
 
     Returns ``(x, Y, monodromy, iterations, operators)``: boundary states (N, 2n), journal
     states at the collocation points (N, d, 2 nb2).
@@ -277,13 +319,17 @@ def solve_collocation(
     gk = np.real(np.exp(1j * ops.speed * ops.t)[:, None] * ops.phi_g[None, :])
     x = np.asarray(x0, dtype=float).copy()
     Y = (x @ ops.CP.T + forcing).reshape(N, d, 2 * nb2)
+    if journal_states is not None and nb2:
+        tau = (ops.t[:, None] + ops.c[None, :] * ops.h).ravel()
+        Y = np.asarray(journal_states(tau), dtype=float).reshape(N, d, 2 * nb2)
     scale = max(np.abs(x).max(), 1e-300)
     for it in range(1, max_iter + 1):
         Y, F, Jf = _interval_newton(ops, x, Y, forcing, 1e-3 * tol)
         x_next = x @ ops.Phi_x.T + F.reshape(N, -1) @ ops.Phi_F.T + gk
         r = x_next - np.roll(x, -1, axis=0)  # r_k = Phi_k(x_k) - x_{k+1}
         G = ops.transitions(Jf)
-        if np.abs(r).max() <= tol * scale:
+        floor = roundoff_floor(ops, ops.Phi_F, F.reshape(N, -1), np.abs(x_next).max())
+        if np.abs(r).max() <= max(tol * scale, floor):
             M = np.eye(ops.n2)
             for Gk in G:
                 M = Gk @ M
