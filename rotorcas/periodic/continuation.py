@@ -25,7 +25,7 @@ from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from ..post import Harmonics
 from ..results import Result
-from .fourier import FourierOperators
+from .fourier import FourierOperators, _journal_limit, harmonic_amplitudes, harmonic_tail
 from .orbit import (
     STABILITY_TOL,
     classify_multipliers,
@@ -195,6 +195,8 @@ class _Tracker:
                 R, J, ops = self.residual(U, w)
             except (ConvergenceError, ModelError):
                 return None
+            if not np.all(np.isfinite(R)):
+                return None  # a journal outside its bore: the caller shortens the step
             if last is not None:
                 R0, J0, dU, dw = last
                 if abs(dw) > 1e-14 * max(abs(w), 1.0):
@@ -207,9 +209,36 @@ class _Tracker:
                                      -np.concatenate([R / self.u_ref, [g]]))
             except np.linalg.LinAlgError:
                 return None
+            if not np.all(np.isfinite(dz)):
+                return None
+            # damped so that every journal stays inside 90 % of its remaining clearance:
+            # near a fold pressed against the film, a full step lands outside the bore
+            limit = _journal_limit(ops.system)
+            alpha = 1.0 if limit is None else limit.step(U, self.unscaled(dz)[0])
+            dz = alpha * dz
             last = (R, J, dz[:-1] * self.u_ref, float(dz[-1] * self.w_ref))
             z = z + dz
         return None
+
+    def resampled(self, z: np.ndarray, H: int) -> np.ndarray:
+        """A point or tangent z (scaled, at the tracker's current H) expressed at H
+        harmonics: its journal samples re-interpolated by their trigonometric series."""
+        U = z[:-1].reshape(-1, self.nb2).T
+        coef = (np.fft.fft(U, axis=1) / U.shape[1])[:, : (U.shape[1] - 1) // 2 + 1]
+        w0 = 1.0  # the sample times are fractions of the period: any frequency serves
+        tt = (2 * np.pi / w0) * np.arange(2 * H + 1) / (2 * H + 1)
+        V = fourier_series(coef.T, w0, tt).T
+        return np.concatenate([V.T.ravel(), z[-1:]])
+
+    def predictor(self, z: np.ndarray, t: np.ndarray, ds: float,
+                  ops: FourierOperators) -> np.ndarray:
+        """z + ds t, shortened so that the journals stay within half of their remaining
+        clearance (a predictor outside the bore gives the corrector nothing to work on)."""
+        limit = _journal_limit(ops.system)
+        if limit is not None:
+            U = self.unscaled(z)[0]
+            ds *= limit.step(U, ds * self.unscaled(t)[0], 0.5)
+        return z + ds * t
 
     def point(self, z: np.ndarray, t: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray,
                                                                       FourierOperators]:
@@ -289,7 +318,7 @@ def continuation(
     step: float | None = None,
     max_points: int = 2000,
     harmonics: int | None = None,
-    harmonic_tol: float = 1e-7,
+    harmonic_tol: float = 1e-6,
     period_multiple: int = 1,
     floquet: bool = True,
     locate: bool = True,
@@ -313,8 +342,16 @@ def continuation(
     max_points : int
         Safety limit on the number of points.
     harmonics : int, optional
-        Fixed number of harmonics; by default chosen at the first point by ``harmonic_tol``
-        (see :func:`rotorcas.periodic_orbit`); the tail is recorded at every point.
+        Fixed number of harmonics.  By default chosen at the first point by
+        ``harmonic_tol`` (see :func:`rotorcas.periodic_orbit`) and adapted along the branch:
+        where the tail (recorded at every point) exceeds ``harmonic_tol`` the point is
+        re-solved at more harmonics (near a critical speed the paper's rotor needs 140 where
+        8 served at 200 rad/s: with 8 its tail reached 7.5 % and the branch showed a
+        spurious fold), and where the orbit is smooth again at fewer.
+        ``stats["harmonics_per_point"]`` gives the count of every point.
+    harmonic_tol : float
+        That tolerance (default 1e-6: a 1X error of about that size, at a third of the cost
+        of 1e-7 along the paper's branch).
     period_multiple : int
         Follow a 1/k subharmonic orbit.
     floquet : bool
@@ -352,7 +389,7 @@ def continuation(
     w_ref = abs(hi - lo)
     ds_max = (step if step is not None else w_ref / 50) / w_ref
 
-    from . import periodic_orbit
+    from . import max_harmonics, periodic_orbit
 
     first = periodic_orbit(family(lo), period_multiple=k, harmonics=harmonics,
                            harmonic_tol=harmonic_tol, floquet=False, tol=tol)
@@ -374,17 +411,18 @@ def continuation(
     t = tr.tangent(J, Jw, ref)
 
     def tail(U: np.ndarray) -> float:
-        amp = np.abs(np.fft.fft(U, axis=1)[:, 1 : H + 1]).max(axis=0)
-        return float(amp[H // 2 :].max() / max(amp.max(), 1e-300))
+        return harmonic_tail(harmonic_amplitudes(U))
 
+    H_max = H if harmonics is not None else max_harmonics(system0.E.shape[0], k)
+    H_start = H
     z = tr.scaled(U, lo)
     warm: _Warm = {}
-    pts_z, pts_t, pts_ops, pts_u = [z], [t], [ops], [tr.u_ref]
+    pts_z, pts_t, pts_ops, pts_u, pts_H = [z], [t], [ops], [tr.u_ref], [tr.H]
     pts_mu = [_floquet(ops, U, warm=warm) if floquet else np.zeros(0, complex)]
     ds = ds_max / 4
     completed, message = False, ""
     while len(pts_z) < max_points:
-        res = tr.correct(z + ds * t, t, Jw)
+        res = tr.correct(tr.predictor(z, t, ds, ops), t, Jw)
         if res is None:
             ds *= 0.5
             if ds < 1e-9:
@@ -393,6 +431,15 @@ def continuation(
             continue
         z, J, ops, its = res
         U, w = tr.unscaled(z)
+        if harmonics is None and ((tr.H < H_max and tail(U) > harmonic_tol)
+                                  or (tr.H > H_start and tail(U) < 1e-3 * harmonic_tol)):
+            # the orbit has outgrown its harmonics (near a critical speed, pressed against
+            # the film), or become smooth again: go on at another count, from this point
+            # re-solved there
+            changed = _new_harmonics(tr, U, w, t, H_max, harmonic_tol)
+            if changed is not None:
+                z, t, J, ops = changed
+                U = tr.unscaled(z)[0]
         Jw = tr.d_speed(U, w, ops.residual(U)[0])
         t = tr.tangent(J, Jw, t)
         z, t = tr.rescale(z, t, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size))
@@ -400,6 +447,7 @@ def continuation(
         pts_t.append(t)
         pts_u.append(tr.u_ref)
         pts_ops.append(ops)
+        pts_H.append(tr.H)
         pts_mu.append(_floquet(ops, U, warm=warm) if floquet else np.zeros(0, complex))
         # its counts residual evaluations: 4 means three Newton steps
         ds = min(ds * (1.5 if its <= 4 else 1.0 if its <= 5 else 0.6), ds_max)
@@ -408,7 +456,8 @@ def continuation(
             break
         if (w - hi) * direction >= 0:
             completed = True
-            end = _end_point(tr, tr.unscaled(pts_z[-2], pts_u[-2]), tr.unscaled(z), hi)
+            before = pts_z[-2] if pts_H[-2] == tr.H else _at(tr, pts_z[-2], pts_H[-2], tr.H)
+            end = _end_point(tr, tr.unscaled(before, pts_u[-2]), tr.unscaled(z), hi)
             if end is not None:  # land the last point exactly on the end speed
                 pts_z[-1], pts_ops[-1] = end
                 U_end = tr.unscaled(end[0])[0]
@@ -422,8 +471,12 @@ def continuation(
     for i, (zi, ti, ui) in enumerate(zip(pts_z, pts_t, pts_u, strict=True)):
         tr.u_ref = ui
         pts_z[i], pts_t[i] = tr.rescale(zi, ti, u_final)
-    bifs = _locate_all(tr, pts_z, pts_t, pts_mu, floquet) if locate else []
+    bifs = _locate_all(tr, pts_z, pts_t, pts_mu, pts_H, floquet) if locate else []
     Us = [tr.unscaled(zi)[0] for zi in pts_z]
+    H_top = max(pts_H)
+    coefficients = np.zeros((len(Us), H_top + 1, system0.n), complex)
+    for i, (o, Ui) in enumerate(zip(pts_ops, Us, strict=True)):
+        coefficients[i, : o.H + 1] = o.coefficients(Ui)  # zero beyond a point's harmonics
     if not completed:
         # a Python caller gets the partial branch back: say so where it will be seen
         log.warning("continuation %s -> %s rad/s is incomplete: it stopped at %.6g rad/s "
@@ -432,24 +485,91 @@ def continuation(
                     message or f"max_points={max_points} reached")
     return Branch(
         speeds=np.array([tr.unscaled(zi)[1] for zi in pts_z]),
-        coefficients=np.array([o.coefficients(Ui) for o, Ui in zip(pts_ops, Us, strict=True)]),
+        coefficients=coefficients,
         multipliers=np.array(pts_mu) if floquet else np.zeros((len(pts_z), 0), complex),
         stable=(np.array([classify_multipliers(m)[0] for m in pts_mu]) if floquet
                 else np.full(len(pts_z), None, dtype=object)),
         bifurcations=tuple(bifs), harmonic_tail=np.array([tail(Ui) for Ui in Us]),
         completed=completed, period_multiple=k, T=system0.T, model=system0.model,
         message=message, stats={"points": len(pts_z), "evaluations": tr.evaluations,
-                                "harmonics": H},
+                                "harmonics": H_top, "harmonics_per_point": np.array(pts_H)},
     )
 
 
+def _at(tr: _Tracker, z: np.ndarray, H_from: int, H_to: int) -> np.ndarray:
+    """z (stored at H_from harmonics) at H_to."""
+    H_now = tr.H
+    tr.H = H_from
+    try:
+        return tr.resampled(z, H_to)
+    finally:
+        tr.H = H_now
+
+
+def _new_harmonics(tr: _Tracker, U: np.ndarray, w: float, t: np.ndarray, H_max: int,
+                   harmonic_tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                 FourierOperators] | None:
+    """The branch point (U, w) re-solved at another harmonic count: more, until its tail is
+    below ``harmonic_tol`` (or H_max), when it exceeds it; fewer, the fewest whose predicted
+    tail (from the amplitudes the point has) stays below a tenth of it, when the orbit has
+    become smooth again (past a critical speed).  Returns ``(z, t, J, ops)`` in the
+    tracker's new H and amplitude unit, or None (the tracker unchanged)."""
+    from .robust import NewtonStall, damped_newton
+
+    amp = harmonic_amplitudes(U)
+    top = max(amp.max(), 1e-300)
+    grow = harmonic_tail(amp) > harmonic_tol
+    if grow:
+        counts = []
+        H = tr.H
+        while H < H_max:
+            H = min(H_max, (3 * H + 1) // 2)
+            counts.append(H)
+    else:
+        fits = [H for H in _COUNTS if H < tr.H and H >= 2 * tr.k
+                and amp[H // 2 : H].max() <= 0.1 * harmonic_tol * top]
+        counts = fits[:1]
+    z = tr.scaled(U, w)
+    t_phys = t.copy()
+    t_phys[:-1] *= tr.u_ref  # the tangent's journal part in metres, for resampling
+    ops = None
+    for H in counts:
+        z_H = _at(tr, z, tr.H, H)
+        ops_H = FourierOperators(tr.family(w), tr.k, H)
+        try:
+            _, U_H = damped_newton(ops_H, (z_H[:-1] * tr.u_ref).reshape(-1, tr.nb2).T,
+                                   tr.tol, 30, _journal_limit(ops_H.system))
+        except NewtonStall:
+            break
+        ops, U_new = ops_H, U_H
+        if harmonic_tail(harmonic_amplitudes(U_H)) <= harmonic_tol:
+            break
+    if ops is None:
+        return None
+    t_new = _at(tr, t_phys, tr.H, ops.H)
+    tr.H = ops.H
+    tr.u_ref = max(np.abs(U_new).max(), 1e-12) * np.sqrt(U_new.size)
+    t_new[:-1] /= tr.u_ref
+    _, J = ops.residual(U_new)
+    return tr.scaled(U_new, w), t_new / np.linalg.norm(t_new), J, ops
+
+
+#: the harmonic counts a branch shrinks back to (the growth sequence of periodic_orbit)
+_COUNTS = (8, 12, 18, 27, 41, 62, 93, 140, 210)
+
+
 def _locate_all(tr: _Tracker, pts_z: list[np.ndarray], pts_t: list[np.ndarray],
-                pts_mu: list[np.ndarray], floquet: bool) -> list[Bifurcation]:
+                pts_mu: list[np.ndarray], pts_H: list[int], floquet: bool
+                ) -> list[Bifurcation]:
     """Folds (the tangent's speed component changes sign) and multipliers leaving or
     entering the unit circle between neighbouring points, by regula falsi on the arclength."""
     out: list[Bifurcation] = []
     for i in range(len(pts_z) - 1):
         za, ta = pts_z[i], pts_t[i]
+        tr.H = pts_H[i + 1]
+        if pts_H[i] != tr.H:  # the harmonics grew at point i + 1: locate at its count
+            za, ta = _at(tr, za, pts_H[i], tr.H), _at(tr, ta, pts_H[i], tr.H)
+            ta = ta / np.linalg.norm(ta)
         span = float(ta @ (pts_z[i + 1] - za))
         fold = np.sign(ta[-1]) != np.sign(pts_t[i + 1][-1])
         counts = (_unstable_count(pts_mu[i]), _unstable_count(pts_mu[i + 1])) if floquet else (0, 0)
@@ -468,7 +588,7 @@ def _locate_all(tr: _Tracker, pts_z: list[np.ndarray], pts_t: list[np.ndarray],
         try:
             z, mu = _regula_falsi(test, 0.0, span)
         except ConvergenceError:
-            out.append(_unlocated(tr, pts_z[i], pts_z[i + 1], pts_mu[i], pts_mu[i + 1], fold,
+            out.append(_unlocated(tr, za, pts_z[i + 1], pts_mu[i], pts_mu[i + 1], fold,
                                   k_cross, i))
             continue
         w = tr.unscaled(z)[1]
