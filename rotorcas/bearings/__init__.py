@@ -4,7 +4,7 @@ Implements section 2.3 and Appendix A of Sarkar et al. (Sadhana 35(1), 2010) for
 pocket, symmetric and offset three-lobe bores, and the paper's data route: static
 load-deflection table (S*, eps0, gamma0) -> rational fits f1, f2 -> the approximate force F-hat.
 
-- :class:`TabulatedBearing`: a cylindrical-bore film tabulated in (eps, alpha) and
+- :class:`TabulatedBearing`: a cylindrical-bore film tabulated in (eps, beta) and
   interpolated by B-splines (fast, C2), with its interpolation error
 - :class:`FilmModel`: the typed interface all of them implement (what the analyses use)
 - :class:`FiniteBearing`: the same bores and interface with the finite-length Reynolds film

@@ -37,7 +37,7 @@ def test_table_matches_the_film_anywhere(pair):
         F_fin = fin.function(y, z, yd, zd, SPEED).full().ravel()
         eps_dot = (y * yd + z * zd) / (e * DELTA**2)
         w = SPEED - 2 * (y * zd - z * yd) / (e * DELTA) ** 2
-        scale = math.hypot(w, eps_dot) * np.abs(tab._sample(np.array([e]), alphas)).max()
+        scale = math.hypot(e * w, eps_dot) * np.abs(tab._sample(np.array([e]), alphas)).max()
         assert np.linalg.norm(F_tab - F_fin) < 2e-3 * scale
 
 
@@ -71,3 +71,86 @@ def test_table_needs_a_cylindrical_bore():
     with pytest.raises(rc.ModelError, match="n_alpha"):
         TabulatedBearing(rc.ShortBearing("cylindrical", length=0.01, diameter=0.02,
                                          clearance=DELTA, viscosity=0.03), n_alpha=4)
+
+
+@pytest.fixture(scope="module")
+def short_pair():
+    sb = rc.ShortBearing("cylindrical", length=0.01, diameter=0.02, clearance=DELTA,
+                         viscosity=0.03)
+    return sb, TabulatedBearing(sb)
+
+
+def _scale(tab, e, y, z, yd, zd, speed):
+    """The table's force scale at a state: source amplitude s times max |G| at that eps."""
+    er = np.array([y, z]) / math.hypot(y, z) if e > 0 else np.array([1.0, 0.0])
+    v_r, v_t = er @ [yd, zd], np.array([-er[1], er[0]]) @ [yd, zd]
+    s = math.hypot(e * speed - 2 * v_t / DELTA, v_r / DELTA)
+    return s * np.abs(tab._sample(np.array([e]), np.linspace(-math.pi, math.pi, 73))).max()
+
+
+def test_table_at_the_centre_and_near_it(short_pair):
+    """At eps = 0 the short bearing's force is exactly -2 c0 v (the squeeze film, c0 =
+    pi R eta L^3 / (4 delta^3)), and zero at rest; near the centre it is the base's.  The
+    tolerance is twice the measured interpolation error of the table times the force scale
+    (the spline is exact at its nodes, eps = 0 being one of them, and off them errs by at most
+    the cell-midpoint error)."""
+    sb, tab = short_pair
+    err = tab.interpolation_error()
+    assert err < 5e-4  # measured 1.6e-4 on the 60 x 72 table of the short bearing
+    np.testing.assert_array_equal(tab.function(0.0, 0.0, 0.0, 0.0, SPEED).full().ravel(), 0.0)
+    c0 = math.pi * sb.radius * sb.viscosity * sb.length**3 / (4 * DELTA**3)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        v = rng.normal(size=2) * 0.3 * DELTA * SPEED
+        F = tab.force(0.0, 0.0, *v, SPEED)
+        np.testing.assert_allclose(F, -2 * c0 * v, atol=2 * err * _scale(tab, 0, 0, 0, *v, SPEED))
+    for e in (1e-9, 1e-6, 1e-3, 0.02):
+        g = rng.uniform(-math.pi, math.pi)
+        y, z = e * DELTA * math.cos(g), e * DELTA * math.sin(g)
+        for v in (np.zeros(2), rng.normal(size=2) * 0.3 * DELTA * SPEED):
+            F_tab, F_sb = tab.force(y, z, *v, SPEED), sb.force(y, z, *v, SPEED)
+            assert np.all(np.isfinite(tab.jacobian_function(y, z, *v, SPEED)[1].full()))
+            np.testing.assert_allclose(F_tab, F_sb, atol=2 * err * _scale(tab, e, y, z, *v, SPEED))
+    # at the centre at rest: the limit stiffness K = Omega c0 [[0, 1], [-1, 0]], C = 2 c0 I
+    co = tab.coefficients(0.0, 0.0, SPEED)
+    np.testing.assert_allclose(co.K, SPEED * c0 * np.array([[0, 1], [-1, 0]]),
+                               atol=2 * err * SPEED * c0)
+    np.testing.assert_allclose(co.C, 2 * c0 * np.eye(2), atol=2 * err * 2 * c0)
+    assert np.all(np.isfinite(tab.jacobian_function(0.0, 0.0, 0.0, 0.0, SPEED)[1].full()))
+    assert np.all(np.isfinite(tab.jacobian_function(0.0, 0.0, 1e-3, 0.0, SPEED)[1].full()))
+
+
+def test_finite_table_at_the_centre(pair):
+    """The finite film's table at the centre against the finite film (tolerance as above)."""
+    fin, tab = pair
+    err = tab.interpolation_error()
+    for y, z, v in ((0.0, 0.0, (1e-3, -2e-3)), (1e-6 * DELTA, 0.0, (0.0, 0.0)),
+                    (0.0, 1e-3 * DELTA, (2e-3, 1e-3))):
+        np.testing.assert_allclose(tab.force(y, z, *v, SPEED), fin.force(y, z, *v, SPEED),
+                                   atol=2 * err * _scale(tab, math.hypot(y, z) / DELTA, y, z,
+                                                         *v, SPEED))
+
+
+def test_beyond_the_table_is_refused_or_exact(short_pair):
+    """Beyond eps_max the spline alone would give exactly zero: "refuse" gives NaN in the
+    compiled function and a ModelError from force/coefficients, "base" the base's force."""
+    sb, tab = short_pair
+    y, z = 0.99 * DELTA * math.cos(1.0), 0.99 * DELTA * math.sin(1.0)
+    assert np.all(np.isnan(tab.function(y, z, 1e-3, 0.0, SPEED).full()))
+    with pytest.raises(rc.ModelError, match=r"eccentricity ratio 0\.99.*beyond='base'"):
+        tab.force(y, z, 1e-3, 0.0, SPEED)
+    with pytest.raises(rc.ModelError, match="eps_max"):
+        tab.coefficients(y, z, SPEED)
+    exact = TabulatedBearing(sb, beyond="base", _table=tab._table)
+    for e in (0.981, 0.99, 0.999):
+        y, z = e * DELTA * math.cos(1.0), e * DELTA * math.sin(1.0)
+        np.testing.assert_allclose(exact.force(y, z, 1e-3, 0.0, SPEED),
+                                   sb.force(y, z, 1e-3, 0.0, SPEED), rtol=1e-13)
+    # inside the table both variants are the same spline
+    y, z = 0.5 * DELTA, 0.1 * DELTA
+    np.testing.assert_array_equal(exact.force(y, z, 1e-3, 0.0, SPEED),
+                                  tab.force(y, z, 1e-3, 0.0, SPEED))
+    with pytest.raises(rc.ModelError, match="beyond"):
+        TabulatedBearing(sb, beyond="zero")
+    with pytest.raises(rc.ModelError, match="eps_min"):
+        TabulatedBearing(sb, eps_min=-0.1)
