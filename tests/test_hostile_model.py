@@ -61,7 +61,7 @@ def test_compatible_neighbours_are_accepted():
     rotor = line()
     rotor.support(0.0, "pinned")
     rotor.spring(0.0, k_rot=1e3, c_rot=1.0)  # a rotational spring at a pinned support
-    rotor.shaft([0.6, 0.9], diameter=0.03)  # a step in diameter at a shared station
+    rotor.shaft([0.6, 0.9], diameter=0.021)  # a step in diameter at a shared station
     rotor.bearing(0.9, BRG)
     rotor.spring(0.9, kyy=1e6, kzz=1e6)  # a spring in parallel with the film
     rotor.disk(0.3, 1.0, 0.0, 0.0)

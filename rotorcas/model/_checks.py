@@ -7,6 +7,7 @@ accepted range instead of letting it fail inside a factorisation later.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -15,8 +16,8 @@ import numpy as np
 from .._validate import bounded, finite, fmt
 from ..errors import ModelError
 
-__all__ = ["RANGES", "check_bearing", "material", "no_film_at_support", "once", "spring_on_support",
-           "station", "within"]
+__all__ = ["JOURNAL_REFUSE", "JOURNAL_TOLERANCE", "RANGES", "check_bearing", "check_journal",
+           "material", "no_film_at_support", "once", "spring_on_support", "station", "within"]
 
 #: Physical ranges checked by the builder (lo, hi, unit): far wider than any machine, so a
 #: legitimate value is never refused, but narrow enough that a 1e308 or 1e-300 typo is
@@ -117,3 +118,74 @@ def check_bearing(model: Any) -> None:
             v = getattr(src, attr, None)
             if isinstance(v, int | float | np.floating) and not isinstance(v, bool):
                 within(f"bearing {attr}", key, float(v))
+
+
+#: A film model's journal diameter against the outer diameter of the shaft it sits on (the
+#: film force scales with R, its coefficients with R L^3, so both must describe one journal).
+#: Within JOURNAL_TOLERANCE (relative) they agree: room for a journal a little larger than the
+#: nominal shaft (a thin sleeve, a ground journal).  Up to a ratio JOURNAL_REFUSE either way
+#: the builder warns: a beam model often keeps a shaft uniform through a journal that is in
+#: fact stepped, a legitimate approximation whose stiffness error the user should know of.
+#: Beyond that ratio the two cannot be one journal (a unit slip, 50 m for 50 mm, or a radius
+#: given for a diameter): refused, since it otherwise runs to a film force of mega-newtons
+#: with no warning.  A thick sleeve belongs in the model as a shaft layer on the journal's
+#: stations (its mass and stiffness count), and the bearing then matches that layer.
+JOURNAL_TOLERANCE = 0.05
+JOURNAL_REFUSE = 1.5
+
+
+def _journal_diameter(model: Any) -> float | None:
+    """The journal diameter a film model states (directly, by its radius, or through the
+    model it wraps: a fitted bearing's ``bearing``, a table's ``base``); None if none."""
+    for src in (model, getattr(model, "bearing", None), getattr(model, "base", None)):
+        if src is None:
+            continue
+        for attr, factor in (("diameter", 1.0), ("radius", 2.0)):
+            v = getattr(src, attr, None)
+            if isinstance(v, int | float | np.floating) and not isinstance(v, bool):
+                return factor * float(v)
+    return None
+
+
+def _outer_diameters(shafts: Sequence[Any], couplings: Sequence[Any], x: float) -> list[float]:
+    """Outer diameter of the shaft line just left and just right of station ``x`` (of layers
+    on one stretch, the largest); empty where no shaft or coupling reaches ``x``."""
+    spans = [(s.stations[0], s.stations[-1], s.diameter) for s in shafts]
+    spans += [(c.x, c.x_end, c.diameter) for c in couplings]
+    out = []
+    for left in (True, False):
+        ds = [d for lo, hi, d in spans
+              if (lo < x - 1e-9 <= hi if left else lo <= x + 1e-9 < hi)]
+        if ds:
+            out.append(max(ds))
+    return out
+
+
+def check_journal(x: float, model: Any, shafts: Sequence[Any], couplings: Sequence[Any]) -> None:
+    """Refuse a film model whose journal diameter is not the shaft's at its station.
+
+    Accepted when it is within :data:`JOURNAL_TOLERANCE` (relative) of the outer diameter on
+    either side of ``x`` (a bearing at a shoulder sits on one of the two); a UserWarning up
+    to a ratio :data:`JOURNAL_REFUSE`, a ModelError beyond.  Nothing is checked while no
+    shaft reaches ``x`` yet, or for a model that states no diameter.
+    """
+    d_brg = _journal_diameter(model)
+    ds = _outer_diameters(shafts, couplings, x)
+    if d_brg is None or not ds:
+        return
+    if any(abs(d_brg - d) <= JOURNAL_TOLERANCE * d for d in ds):
+        return
+    shaft = " and ".join(f"{fmt(d)} m" for d in sorted(set(ds)))
+    gap = min(max(d_brg / d, d / d_brg) for d in ds)
+    what = (f"bearing at x={x:g} m: the film model's journal diameter={fmt(d_brg)} m differs "
+            f"from the shaft's outer diameter {shaft} there by a factor {gap:.4g}")
+    fix = ("give the bearing the shaft's diameter, or model the journal's section as the "
+           "shaft there (a journal sleeve is a shaft layer on the journal's stations, and the "
+           "bearing then matches the layer)")
+    if gap > JOURNAL_REFUSE:
+        raise ModelError(
+            f"{what} (accepted: within {JOURNAL_TOLERANCE:.0%}, warned up to a factor "
+            f"{JOURNAL_REFUSE:g}); check the units of both (m, not mm; a diameter, not a "
+            f"radius), or {fix}")
+    warnings.warn(f"{what} (more than {JOURNAL_TOLERANCE:.0%}): the film and the shaft "
+                  f"describe different journals; {fix}", UserWarning, stacklevel=3)

@@ -16,7 +16,14 @@ import numpy as np
 
 from .._validate import choice, fmt, nonnegative, positive, vector
 from ..errors import ModelError
-from ._checks import RANGES, check_bearing, no_film_at_support, once, spring_on_support
+from ._checks import (
+    RANGES,
+    check_bearing,
+    check_journal,
+    no_film_at_support,
+    once,
+    spring_on_support,
+)
 from ._checks import material as _material
 from ._checks import station as _station
 from ._checks import within as _range
@@ -296,7 +303,10 @@ class Rotor:
                     f"{s.stations[-1]:g} m given before with other stations: give each "
                     "stretch of shaft once (shafts of different diameters meet at a shared "
                     "end station), or a layer (a sleeve) on exactly the same stations")
-        self._add("shafts", ShaftSpec(tuple(map(float, st)), d, di, material))
+        spec = ShaftSpec(tuple(map(float, st)), d, di, material)
+        for b in self.bearing_specs:
+            check_journal(b.x, b.model, (*self.shafts, spec), self.couplings)
+        self._add("shafts", spec)
 
     def coupling(
         self,
@@ -328,7 +338,10 @@ class Rotor:
         if any(abs(c.x - x) < 1e-9 for c in self.couplings):
             raise ModelError(f"coupling at x={x:g} m: there is already a coupling at this "
                              "station; give one coupling per station")
-        self._add("couplings", CouplingSpec(x, ks, kr, length, d, di, material))
+        spec = CouplingSpec(x, ks, kr, length, d, di, material)
+        for b in self.bearing_specs:
+            check_journal(b.x, b.model, self.shafts, (*self.couplings, spec))
+        self._add("couplings", spec)
 
     def disk(self, x: float, mass: float, Ip: float, Id: float) -> None:
         """Add a rigid disk: mass (kg), polar Ip and diametral Id inertia (kg m^2)."""
@@ -393,7 +406,19 @@ class Rotor:
         self._add("springs", spec)
 
     def bearing(self, x: float, model: Any) -> None:
-        """Place an oil-film bearing (e.g. :class:`rotorcas.ShortBearing`) at station ``x``."""
+        """Place an oil-film bearing (e.g. :class:`rotorcas.ShortBearing`) at station ``x``.
+
+        Raises
+        ------
+        ModelError
+            The model has no ``force``, states magnitudes outside the physical ranges, sits
+            on a rigid support or beside another bearing, or its journal diameter and the
+            shaft's outer diameter at ``x`` (either side of a shoulder) differ by more than a
+            factor 1.5 (a unit slip, or a radius for a diameter).  Between 5 % and that factor
+            a UserWarning says so (a uniform beam through a stepped journal is a legitimate
+            approximation).  Checked again when a shaft or coupling reaching ``x`` is added
+            later, and at assembly (``rotorcas.model._checks.check_journal``).
+        """
         if not callable(getattr(model, "force", None)):
             raise ModelError(
                 f"bearing model must provide force(y, z, ydot, zdot, speed), got {model!r}"
@@ -405,6 +430,7 @@ class Rotor:
             raise ModelError(f"bearing at x={spec.x:g} m: there is already a bearing at this "
                              "station; give one bearing per station")
         self._no_film_at_support(spec.x, "bearing")
+        check_journal(spec.x, model, self.shafts, self.couplings)
         self._add("bearing_specs", spec)
 
     def unbalance(self, x: float, me: float, phase: float = 0.0) -> None:
@@ -462,6 +488,10 @@ class Rotor:
         """The assembled model (built on first use, rebuilt after any change)."""
         if self._model is None:
             from .assembly import assemble
+
+            # the builder checks each journal as it comes; this catches records set directly
+            for b in self.bearing_specs:
+                check_journal(b.x, b.model, self.shafts, self.couplings)
 
             self._model = assemble(self)
         return self._model

@@ -153,3 +153,54 @@ def test_rotor_pickles_without_its_compiled_functions():
     eq = rc.static(rotor, 300.0)
     copy = pickle.loads(pickle.dumps(rotor))
     np.testing.assert_array_equal(rc.static(copy, 300.0).D, eq.D)
+
+
+def _journal(d, kind=rc.ShortBearing):
+    return kind("cylindrical", length=0.5 * d, diameter=d, clearance=1.5e-3 * d,
+                viscosity=0.03)
+
+
+def test_a_journal_diameter_unlike_the_shaft_is_refused():
+    """The issue's case: a 50 mm bearing on a shaft typed as 50 m (and the reverse, and a
+    radius given for the diameter) is refused, naming both diameters, the station, the fix."""
+    rotor = rc.Rotor()
+    rotor.shaft(np.linspace(0.0, 0.6, 7), diameter=50.0)
+    with pytest.raises(rc.ModelError, match=r"bearing at x=0.3 m.*diameter=0.05 m.*50.0 m.*"
+                                            r"units"):
+        rotor.bearing(0.3, _journal(0.05))
+    assert rotor.bearing_specs == ()
+    with pytest.raises(rc.ModelError, match="a radius"):
+        simple().bearing(0.3, _journal(0.01))
+    # the shaft given after the bearing: refused there, the rotor unchanged
+    late = rc.Rotor()
+    late.bearing(0.3, _journal(0.05))
+    with pytest.raises(rc.ModelError, match=r"diameter=0.05 m.*0.5 m"):
+        late.shaft(np.linspace(0.0, 0.6, 7), diameter=0.5)
+    assert late.shafts == ()
+    # records set directly are checked at assembly
+    direct = simple()
+    direct.bearing_specs = (rc.model.rotor.BearingSpec(0.3, _journal(0.05)),)
+    with pytest.raises(rc.ModelError, match="journal diameter"):
+        direct.model  # noqa: B018
+
+
+def test_a_journal_close_to_the_shaft_is_accepted_or_warned():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        simple().bearing(0.3, _journal(0.0205))  # 2.5 %: a ground journal, silent
+        shoulder = simple()
+        shoulder.shaft([0.6, 0.8], diameter=0.03)
+        shoulder.bearing(0.6, _journal(0.03))  # the larger side of a shoulder
+        sleeve = simple()
+        sleeve.shaft(np.linspace(0.0, 0.6, 7), diameter=0.03, inner_diameter=0.02)
+        sleeve.bearing(0.3, _journal(0.03))  # on the sleeve layer
+        table = rc.bearings.TabulatedBearing(_journal(0.02), n_eps=8, n_alpha=12)
+        simple().bearing(0.3, table)  # through the table's base
+    with pytest.warns(UserWarning, match=r"x=0.3 m.*0.025 m.*0.02 m.*factor 1.25"):
+        simple().bearing(0.3, _journal(0.025))  # a stepped journal not modelled: warned
+    for d in (0.05, 0.02 / 1.6):
+        table = rc.bearings.TabulatedBearing(_journal(d), n_eps=8, n_alpha=12)
+        with pytest.raises(rc.ModelError, match="journal diameter"):
+            simple().bearing(0.3, table)
