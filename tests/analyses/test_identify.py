@@ -134,9 +134,35 @@ def test_the_measurements_are_what_the_kept_script_makes(tmp_path):
     spec.loader.exec_module(mod)
     made = rc.identify.read_measurements(mod.main(tmp_path / "m.csv"))
     shipped = rc.identify.read_measurements(DATA)
-    np.testing.assert_allclose(made.value, shipped.value, rtol=1e-9)
-    np.testing.assert_allclose(made.phase, shipped.phase, rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(made.sigma, shipped.sigma, rtol=1e-9)
+    # The CSV keeps 10 significant digits, so each file is the forward model rounded to a
+    # unit u = 10^(floor(log10 |v|) - 9) of its 10th digit (up to 1e-9 relative for a
+    # mantissa near 1); rounding both files costs at most one u between them.  The forward
+    # model's machine dependence is absolute at the scale of the orbit a value comes from:
+    # the static positions and the periodic orbits are converged to their solvers' stopping
+    # tests, not to round-off, and move between machines by up to 1.2e-9 of the largest
+    # harmonic A1 of that probe and speed (6e-10 measured here on a 1X value, 1.2e-9 on the
+    # other machine), so a 3X harmonic 1e4 times smaller than A1 moves by far more than
+    # its own u.  Hence |made - shipped| <= 2 u + 5e-9 A1 (for the phases, in rad, the
+    # same bound divided by the amplitude).  A real error of 1e-6 relative is 200 times
+    # that on the statics and the 1X values (checked below); on the 2X and 3X values the
+    # bound is 5e-9 of A1, i.e. an error of 1e-6 relative to the orbit is caught there too.
+    probe = [(sp, x, an) for sp, x, an in zip(shipped.speed, shipped.x, shipped.angle,
+                                                strict=True)]
+    harm = np.array([q == "harmonic" for q in shipped.quantity])
+    A1 = np.array([max(abs(v) for p2, v, h in zip(probe, shipped.value, harm, strict=True)
+                       if p2 == p and h) if h0 else abs(v0)
+                   for p, v0, h0 in zip(probe, shipped.value, harm, strict=True)])
+    amp = np.where(shipped.value != 0.0, np.abs(shipped.value), A1)
+    for a, b, extra in ((made.value, shipped.value, 5e-9 * A1),
+                        (made.phase, shipped.phase, 5e-9 * A1 / amp),
+                        (made.sigma, shipped.sigma, 5e-9 * A1 * 0.02)):
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        mag = np.where(b != 0.0, np.abs(b), 1.0)
+        u = 10.0 ** (np.floor(np.log10(mag)) - 9)
+        tol = 2.0 * u + extra
+        k = int(np.argmax(np.abs(a - b) / tol))
+        assert np.all(np.abs(a - b) <= tol), (k, b[k], a[k] - b[k], tol[k], shipped.quantity[k])
+        assert not np.all(np.abs(a * (1 + 1e-6) - b) <= tol)  # a 1e-6 error is caught
     assert mod.TRUTH == TRUTH
 
 

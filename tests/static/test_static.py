@@ -84,7 +84,20 @@ def test_linear_ipopt_multipliers_equal_kkt():
     ipo = rc.static(r, method="ipopt")
     assert kkt.status == "direct KKT solve"
     np.testing.assert_allclose(ipo.multipliers, kkt.multipliers, rtol=1e-8)
-    np.testing.assert_allclose(ipo.D, kkt.D, rtol=1e-8, atol=1e-14)
+    # Both solve the KKT system [[K, A^T], [A, 0]] of this linear problem; its condition
+    # number with the rows and columns equilibrated (scaled by 1/sqrt|diag|, which removes
+    # the mixed units of translations and rotations, as the factorisations effectively do)
+    # is about 5e5, so each solution carries a round-off of kappa eps max|D| (2e-13 m here,
+    # against 2e-14 and 6e-14 measured on two machines); a real error of 1e-6 relative
+    # (2e-9 m) is 1e4 times larger.
+    m = r.model
+    A = m.constraint_matrix
+    A = A.toarray() if hasattr(A, "toarray") else np.asarray(A)
+    KKT = np.block([[m.K.toarray(), A.T], [A, np.zeros((A.shape[0], A.shape[0]))]])
+    sc = 1.0 / np.sqrt(np.maximum(np.abs(np.diag(KKT)), 1.0))
+    kappa = np.linalg.cond(KKT * sc[:, None] * sc[None, :])
+    atol = kappa * np.finfo(float).eps * np.abs(kkt.D).max()
+    np.testing.assert_allclose(ipo.D, kkt.D, rtol=1e-8, atol=atol)
     for a, b in zip(ipo.reactions, kkt.reactions, strict=True):
         np.testing.assert_allclose(a.force, b.force, rtol=1e-8)
         np.testing.assert_allclose(a.moment, b.moment, rtol=1e-8, atol=1e-10)
