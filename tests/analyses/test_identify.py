@@ -134,9 +134,13 @@ def test_the_measurements_are_what_the_kept_script_makes(tmp_path):
     spec.loader.exec_module(mod)
     made = rc.identify.read_measurements(mod.main(tmp_path / "m.csv"))
     shipped = rc.identify.read_measurements(DATA)
-    np.testing.assert_allclose(made.value, shipped.value, rtol=1e-9)
-    np.testing.assert_allclose(made.phase, shipped.phase, rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(made.sigma, shipped.sigma, rtol=1e-9)
+    # the same data to a millionth of their noise; not 1e-9 relative: the smallest entries
+    # (3X amplitudes of ~1e-13 m beside an orbit of ~1e-5 m) carry the forward model's
+    # round-off, ~1e-16 of the orbit, i.e. ~1e-9 of themselves and so of their sigma
+    tol = 1e-6 * shipped.sigma
+    np.testing.assert_array_less(np.abs(made.value - shipped.value), tol)
+    np.testing.assert_array_less(np.abs(made.phase - shipped.phase) * shipped.value, tol)
+    np.testing.assert_allclose(made.sigma, shipped.sigma, rtol=1e-6)
     assert mod.TRUTH == TRUTH
 
 
