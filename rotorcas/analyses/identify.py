@@ -105,6 +105,9 @@ class IdentifyOptions(Options):
     approach: str = option("reduced", help="Gauss-Newton on the unknowns or Ipopt on all",
                            choices=("reduced", "simultaneous"))
     max_iter: int = option(100, help="iteration limit", ge=1)
+    misfit_p: float = option(1e-3, help="p-value of the fit's chi-square below which the fit "
+                             "is flagged as a misfit (the model does not explain the data "
+                             "within their sigma)", gt=0, lt=1)
     skip_without_data: bool = option(True, help="with no data file: skip (rotorcas run) "
                                      "instead of stopping with an error", cli=False)
 
@@ -187,9 +190,16 @@ def echo(r: Identification | Skipped, s: dict[str, Any]) -> list[str]:
     if isinstance(r, Skipped):
         return [f"identify: skipped ({r.reason})"]
     lines = [f"identify: {s['measurements']} measurements, rank {s['fisher_rank']}/"
-             f"{len(r.names)}, chi2/dof = {r.chi2 / max(r.dof, 1):.3g}, {r.status}"]
-    for n, u, v, e in zip(r.names, r.units, r.estimates, r.standard_errors, strict=True):
-        lines.append(f"  {n:>22} = {v: .5e} +- {e:.2e} {u}" if np.isfinite(v)
+             f"{len(r.names)}, {r.status}",
+             f"  fit: {r.goodness}"]
+    poor = r.fit_ok is False
+    lines.append("  standard errors (1 sigma) assume the model is right"
+                 + ("; the fit is poor, so they understate the uncertainty (in brackets: "
+                    "misfit-inflated by sqrt(chi2/dof), an indication only):" if poor else ":"))
+    for n, u, v, e, ei in zip(r.names, r.units, r.estimates, r.standard_errors,
+                              r.inflated_standard_errors, strict=True):
+        extra = f"  [misfit-inflated +- {ei:.2e}]" if poor else ""
+        lines.append(f"  {n:>22} = {v: .5e} +- {e:.2e} {u}{extra}" if np.isfinite(v)
                      else f"  {n:>22}: not identifiable from these probes")
     return lines
 

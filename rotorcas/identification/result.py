@@ -65,8 +65,12 @@ class Identification:
         Estimated values (NaN for an unknown the data cannot determine).
     standard_errors : ndarray
         From the Gauss-Newton covariance (J^T J)^-1 at the solution (NaN where not
-        identifiable).
+        identifiable).  They assume the model is right (the residuals are the measurement
+        noise of the stated sigma and nothing else): when :attr:`fit_ok` is False they
+        understate the uncertainty, and :attr:`inflated_standard_errors` is the
+        misfit-inflated alternative.
     covariance, correlation : ndarray (n, n)
+        Of the estimates, on the same assumption.
     identifiability : Identifiability
     data : Measurements
     fitted : ndarray (n_rows,)
@@ -76,7 +80,17 @@ class Identification:
         (fitted - measured) / sigma: the real and imaginary parts for harmonic rows; the
         static rows have 0 in the second column.
     chi2 : float
-        Sum of squared normalised residuals; ``dof`` = residuals - rank.
+        Sum of squared normalised residuals at the solution.
+    dof : int
+        Degrees of freedom: residuals (1 per static row, 2 per harmonic row) minus the
+        identified parameters (the rank of the Fisher information).
+    p_value : float
+        ``scipy.stats.chi2.sf(chi2, dof)``: the probability that a model which is right,
+        with Gaussian noise of the stated sigma, fits at least this badly (NaN when
+        ``dof`` = 0).
+    misfit_p : float
+        The threshold: ``p_value < misfit_p`` is a misfit (default 1e-3 in
+        :func:`rotorcas.identify`).
     status : str
         Ipopt's return status of the kept start; ``runs`` lists every start.
     harmonics_used : int
@@ -88,6 +102,9 @@ class Identification:
     at_bounds : tuple of str
         Unknowns that ended on one of their bounds (their standard errors describe the
         unconstrained curvature there, not a confidence interval).
+    start_path : str
+        How the iteration started: "direct" (the forward model converged at the start at
+        every speed) or the staged start that replaced it (see :func:`rotorcas.identify`).
 
     Examples
     --------
@@ -100,6 +117,8 @@ class Identification:
     (('unbalance_c@0.4745', 'unbalance_s@0.4745'), True)
     >>> sorted(fit.summary())[:3]
     ['at_bounds', 'chi2', 'combinations']
+    >>> fit.fit_ok, fit.dof      # exact data: chi2 ~ 0 on 2 x 7 residuals - 2 unknowns
+    (True, 12)
     """
 
     names: tuple[str, ...]
@@ -123,6 +142,51 @@ class Identification:
     raw_estimates: np.ndarray = field(repr=False)
     unbalance_stations: tuple[float, ...] = ()
     at_bounds: tuple[str, ...] = ()
+    p_value: float = float("nan")
+    misfit_p: float = 1e-3
+    start_path: str = "direct"
+
+    # -- goodness of fit -----------------------------------------------------------------
+    @property
+    def fit_ok(self) -> bool | None:
+        """False when the misfit is significant (``p_value < misfit_p``): the model cannot
+        explain the data within their sigma (another rotor, a wrong model, sigma too
+        small); None when there is no degree of freedom to judge by."""
+        if not np.isfinite(self.p_value):
+            return None
+        return bool(self.p_value >= self.misfit_p)
+
+    @property
+    def reduced_chi2(self) -> float:
+        """chi2 / dof (about 1 for a right model and right sigma; NaN when dof = 0)."""
+        return float(self.chi2 / self.dof) if self.dof > 0 else float("nan")
+
+    @property
+    def inflated_standard_errors(self) -> np.ndarray:
+        """Misfit-inflated standard errors: ``standard_errors * sqrt(max(chi2 / dof, 1))``.
+
+        What the errors would be if the misfit were noise larger than the stated sigma by
+        the same factor everywhere (the Birge ratio).  A misfit from a wrong model is not
+        noise, so this is an indication of the scale, not a confidence interval; it never
+        shrinks the model-right errors."""
+        factor = np.sqrt(max(self.reduced_chi2, 1.0)) if self.dof > 0 else 1.0
+        return self.standard_errors * factor
+
+    @property
+    def goodness(self) -> str:
+        """The verdict on the fit in words (what the summary and the command print)."""
+        if self.fit_ok is None:
+            return (f"chi2 = {self.chi2:.4g} on 0 degrees of freedom: as many identified "
+                    "parameters as residuals, so the fit cannot be judged")
+        text = (f"chi2 = {self.chi2:.4g} on {self.dof} degrees of freedom "
+                f"(chi2/dof = {self.reduced_chi2:.3g}), p = {self.p_value:.3g}")
+        if self.fit_ok:
+            return text + (": consistent with the model and the stated sigma "
+                           f"(p >= {self.misfit_p:g})")
+        return (text + f" < {self.misfit_p:g}: MISFIT, the model does not explain the data "
+                "within their sigma (another rotor, a model error such as a clearance or an "
+                "unbalance station, sigma too small, or a local minimum: try starts=); the "
+                "standard errors assume the model is right and understate the uncertainty")
 
     # -- access --------------------------------------------------------------------------
     def value(self, name: str) -> float:
@@ -178,8 +242,10 @@ class Identification:
                                    strict=True))[:shown])
         if shown < len(self.names):
             parts += f", ... ({len(self.names) - shown} more)"
+        fit = "" if self.fit_ok is not False else ", MISFIT"
         return (f"Identification({len(self.names)} unknowns, rank {ident.rank}, "
-                f"chi2/dof={self.chi2 / max(self.dof, 1):.3g}, {self.status}: {parts})")
+                f"chi2/dof={self.chi2 / max(self.dof, 1):.3g}, p={self.p_value:.2g}{fit}, "
+                f"{self.status}: {parts})")
 
     def summary(self) -> dict[str, Any]:
         """JSON-serialisable summary (units in the key names)."""
@@ -189,9 +255,12 @@ class Identification:
             return float(v) if np.isfinite(v) else None
 
         return {
-            "unknowns": [{"name": n, "unit": u, "estimate": num(v), "standard_error": num(e)}
-                         for n, u, v, e in zip(self.names, self.units, self.estimates,
-                                               self.standard_errors, strict=True)],
+            "unknowns": [{"name": n, "unit": u, "estimate": num(v), "standard_error": num(e),
+                          "standard_error_misfit_inflated": num(ei)}
+                         for n, u, v, e, ei in zip(self.names, self.units, self.estimates,
+                                                   self.standard_errors,
+                                                   self.inflated_standard_errors, strict=True)],
+            "standard_errors_note": self.standard_errors_note,
             "unbalance": [{k: num(v) for k, v in d.items()} for d in self.unbalance],
             "identifiable": ident.identifiable,
             "fisher_rank": ident.rank,
@@ -201,6 +270,10 @@ class Identification:
             "at_bounds": list(self.at_bounds),
             "chi2": float(self.chi2),
             "dof": int(self.dof),
+            "p_value": num(self.p_value),
+            "misfit_p": float(self.misfit_p),
+            "fit_ok": self.fit_ok,
+            "goodness_of_fit": self.goodness,
             "measurements": len(self.data),
             "max_abs_normalised_residual": float(np.abs(self.residuals).max()),
             "status": self.status,
@@ -209,7 +282,20 @@ class Identification:
             "harmonics_used": self.harmonics_used,
             "constraint_violation": float(self.constraint_violation),
             "time_s": float(self.time_s),
+            "start_path": self.start_path,
         }
+
+    @property
+    def standard_errors_note(self) -> str:
+        """What the standard errors mean, in words (with the misfit when there is one)."""
+        note = ("standard errors from (J^T J)^-1: they assume the model is right and the "
+                "residuals are Gaussian noise of the stated sigma")
+        if self.fit_ok is False:
+            note += (f"; the fit is poor (p = {self.p_value:.2g} < {self.misfit_p:g}), so "
+                     "they understate the uncertainty: standard_error_misfit_inflated "
+                     f"(x sqrt(chi2/dof) = x{np.sqrt(self.reduced_chi2):.3g}) rescales them as "
+                     "if the misfit were noise, an indication, not a confidence interval")
+        return note
 
     def table(self) -> dict[str, np.ndarray]:
         """The estimates table: column -> array (name, unit, estimate and standard error in
@@ -329,10 +415,12 @@ def _describe(v: np.ndarray, names: tuple[str, ...], units: tuple[str, ...]) -> 
 
 def analyse(unk: UnknownSet, data: Measurements, theta: np.ndarray, r: np.ndarray,
             J: np.ndarray, violation: float, info: dict[str, Any],
-            runs: tuple[dict[str, Any], ...], rank_tol: float, H: int, time_s: float
-            ) -> Identification:
-    """Estimates, covariance and identifiability from the residuals ``r`` and their exact
-    sensitivities ``J`` (physical units) at the solution ``z``."""
+            runs: tuple[dict[str, Any], ...], rank_tol: float, H: int, time_s: float,
+            misfit_p: float = 1e-3, start_path: str = "direct") -> Identification:
+    """Estimates, covariance, identifiability and goodness of fit from the residuals ``r``
+    and their exact sensitivities ``J`` (physical units) at the solution ``theta``."""
+    from scipy.stats import chi2 as chi2_dist
+
     from .formulation import residual_map
 
     n = unk.size
@@ -371,10 +459,13 @@ def analyse(unk: UnknownSet, data: Measurements, theta: np.ndarray, r: np.ndarra
         else:
             res[i] = ri
             fitted[i] = data.complex_value[i] + data.sigma[i] * (ri[0] + 1j * ri[1])
+    chi2, dof = float(r @ r), int(r.size - rank)
+    p_value = float(chi2_dist.sf(chi2, dof)) if dof > 0 else float("nan")
     return Identification(
         names=unk.names, units=unk.units, estimates=est, standard_errors=se, covariance=cov,
         correlation=corr, identifiability=ident, data=data, fitted=fitted, residuals=res,
-        chi2=float(r @ r), dof=int(r.size - rank), status=str(info["status"]),
+        chi2=chi2, dof=dof, p_value=p_value, misfit_p=float(misfit_p),
+        start_path=start_path, status=str(info["status"]),
         iterations=int(info.get("iterations", -1)), runs=runs, harmonics_used=H,
         constraint_violation=violation, time_s=time_s, raw_estimates=theta,
         unbalance_stations=unk.unbalance_station,

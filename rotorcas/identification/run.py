@@ -42,7 +42,9 @@ def run_identify(problem: Any, data_path: str | Path, out_dir: str | Path | None
         - ``bounds``: {name: [lower, upper]}; ``starts`` (int); ``start``: {name: value};
           ``seed``;
         - ``harmonics`` (H of the orbit); ``rank_tol``; ``approach`` ("reduced" or
-          "simultaneous"); ``max_iter``; ``ipopt``: {option: value}.
+          "simultaneous"); ``max_iter``; ``ipopt``: {option: value};
+        - ``misfit_p``: the p-value of the chi-square below which the fit is flagged as
+          a misfit (default 1e-3).
 
     Returns
     -------
@@ -59,7 +61,7 @@ def run_identify(problem: Any, data_path: str | Path, out_dir: str | Path | None
         raise ModelError(f"run_identify needs a Problem, a Rotor or a problem file, got "
                          f"{type(problem).__name__}")
     allowed = {"unknowns", "couplings", "offsets", "stations", "bounds", "starts", "start", "seed",
-               "harmonics", "rank_tol", "approach", "max_iter", "ipopt"}
+               "harmonics", "rank_tol", "approach", "max_iter", "ipopt", "misfit_p"}
     unknown = sorted(set(options) - allowed)
     if unknown:
         raise ModelError(f"[identify] option(s) {', '.join(unknown)} not known; the options "

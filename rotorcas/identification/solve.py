@@ -33,7 +33,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .._validate import choice, fmt, positive
+from .._validate import choice, finite, fmt, positive
 from ..equilibrium.common import journal_dofs
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
@@ -145,6 +145,7 @@ def identify(
     approach: str = "reduced",
     max_iter: int = 100,
     ipopt: Mapping[str, Any] | None = None,
+    misfit_p: float = 1e-3,
 ) -> Identification:
     """Identify misalignment, unbalance (and viscosity factors) from measured vibration.
 
@@ -204,6 +205,15 @@ def identify(
         cost's round-off, about 1e-9 relative, hides any further decrease).
     ipopt : mapping, optional
         Extra Ipopt options for "simultaneous" (``{"max_iter": 500}``).
+    misfit_p : float
+        Goodness of fit: the chi-square of the normalised residuals at the answer, on
+        ``dof`` = residuals - identified parameters degrees of freedom, has the p-value
+        ``scipy.stats.chi2.sf(chi2, dof)``; below ``misfit_p`` (default 1e-3: a right
+        model with the stated Gaussian noise fits this badly once in 1000 data sets) the
+        result is flagged (``fit_ok`` False, "MISFIT" in its summary and the command's
+        output) and a warning is logged (logger ``rotorcas.identification.solve``).  The
+        estimates are then the best fit of a model that does not explain the data, and the
+        standard errors, which assume the model is right, understate the uncertainty.
 
     Returns
     -------
@@ -235,6 +245,11 @@ def identify(
     if not isinstance(starts, int | np.integer) or starts < 1:
         raise ModelError(f"identify starts must be an integer >= 1, got {fmt(starts)}")
     positive("rank_tol", rank_tol)
+    misfit_p = finite("identify misfit_p", misfit_p)
+    if not 0.0 < misfit_p < 1.0:
+        raise ModelError(f"identify misfit_p={fmt(misfit_p)} must be in (0, 1): the p-value "
+                         "of the fit's chi-square below which it is flagged as a misfit "
+                         "(default 1e-3)")
     choice("identify approach", approach, ("reduced", "simultaneous"))
     model = rotor.model
     if not model.bearings:
@@ -301,8 +316,13 @@ def identify(
     for e, (s_, U_) in zip(evals, xs, strict=True):
         viol = max(viol, float(np.abs(e.static_residual(s_, th)[0]).max() / fixed.force_scale),
                    float(np.abs(e.orbit_residual(s_, U_, th)[0]).max() / fixed.clear.min()))
-    return analyse(unk, data, th, r, J, viol, info, tuple(runs), rank_tol, H,
-                   time.perf_counter() - t0)
+    result = analyse(unk, data, th, r, J, viol, info, tuple(runs), rank_tol, H,
+                     time.perf_counter() - t0, misfit_p=misfit_p)
+    if result.fit_ok is False:
+        # a Python caller gets the estimates back: say where it will be seen that they are
+        # the best fit of a model that does not explain the data
+        log.warning("identify: %s", result.goodness)
+    return result
 
 
 _IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")

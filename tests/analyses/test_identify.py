@@ -51,6 +51,7 @@ BAD = [
     ("[identify]\nrank_tol = 2.0\n", "rank_tol", "< 1"),
     ("[identify]\ncouplings = []\n", "couplings", "at least 1"),
     ("[identify]\nsped = 3\n", "sped", "not a known key"),
+    ("[identify]\nmisfit_p = 0.0\n", "misfit_p", "> 0"),
 ]
 
 
@@ -102,9 +103,14 @@ def test_the_command_writes_what_run_identify_writes(identified, tmp_path):
 def test_run_finds_the_tables_data_file_from_any_folder(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)   # data = "data/..." is relative to the problem file
     assert main(["run", str(IDENT), "--out", "o"]) == 0
-    assert "parallel_y@0.03" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "parallel_y@0.03" in out
+    # the goodness of fit and what the error bars assume are in the command's output
+    assert "fit: chi2 = " in out and "on 38 degrees of freedom" in out and "p = " in out
+    assert "assume the model is right" in out and "MISFIT" not in out
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s["identify"]["identifiable"] is True
+    assert s["identify"]["fit_ok"] is True and s["identify"]["dof"] == 38
 
 
 def test_run_skips_identify_without_a_data_file(tmp_path, capsys):
