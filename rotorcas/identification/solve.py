@@ -48,27 +48,35 @@ __all__ = ["identify"]
 log = logging.getLogger(__name__)
 
 
-def _forward_states(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray,
-                    speeds: np.ndarray, H: int | None
-                    ) -> tuple[int, dict[float, tuple], dict[float, tuple]]:
+def _forward_at(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray, speeds: np.ndarray,
+                H: int | None
+                ) -> tuple[int | None, dict[float, tuple], dict[float, tuple],
+                           dict[float, ConvergenceError]]:
     """Static journals, orbit samples and film K, C per speed from rc.static and
-    rc.periodic_orbit at ``theta``.  Returns (H, states, refs)."""
+    rc.periodic_orbit at ``theta``.  Returns (H, states, refs, failures): the speeds where
+    the forward model did not converge are in ``failures`` (speed -> the error), not in
+    ``states``; H is None when every speed failed and none was given."""
     from ..equilibrium import static
     from ..periodic import periodic_orbit
 
     r = apply(rotor, unknowns, theta)
     jd = journal_dofs(r.model)
     orbits, eqs = {}, {}
+    failures: dict[float, ConvergenceError] = {}
     for w in speeds:
-        eq = static(r, speed=float(w))
+        try:
+            eq = static(r, speed=float(w))
+            orbits[float(w)] = periodic_orbit(r, speed=float(w), nonlinearity="film",
+                                              equilibrium=eq, floquet=False, harmonics=H)
+        except ConvergenceError as exc:
+            failures[float(w)] = exc
+            continue
         eqs[float(w)] = eq
-        orbits[float(w)] = periodic_orbit(r, speed=float(w), nonlinearity="film",
-                                          equilibrium=eq, floquet=False, harmonics=H)
-    if H is None:
+    if H is None and orbits:
         H = max(12, *(int(o.info["harmonics"]) for o in orbits.values()))
     states, refs = {}, {}
     for w, orb in orbits.items():
-        N = 2 * H + 1
+        N = 2 * int(H) + 1  # type: ignore[arg-type]
         t = (2 * np.pi / w) * np.arange(N) / N
         U = (orb.q(t) @ orb.system.E.T).T
         states[w] = (eqs[w].D[jd], U)
@@ -78,7 +86,96 @@ def _forward_states(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray,
             Kb[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = b.K
             Cb[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = b.C
         refs[w] = (Kb, Cb)
-    return H, states, refs
+    return H, states, refs, failures
+
+
+def _forward_states(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray,
+                    speeds: np.ndarray, H: int | None
+                    ) -> tuple[int, dict[float, tuple], dict[float, tuple]]:
+    """As :func:`_forward_at`, raising the first speed's ConvergenceError.  Returns
+    (H, states, refs)."""
+    H_out, states, refs, failures = _forward_at(rotor, unknowns, theta, speeds, H)
+    if failures:
+        raise next(iter(failures.values()))
+    return int(H_out), states, refs  # type: ignore[arg-type]
+
+
+def _bare(exc: BaseException) -> str:
+    """An error's message without the "[solver=..., status=...]" tail ConvergenceError
+    appends (the new error carries its own)."""
+    return str(exc).split(" [solver=")[0]
+
+
+def _describe_start(unk: UnknownSet, theta: np.ndarray, rotor: Rotor) -> str:
+    """The start values, and the rotor's known unbalance when it is not an unknown (the
+    forward model's orbit grows with it)."""
+    text = ", ".join(f"{n}={v:.4g} {u}" for n, v, u in zip(unk.names, theta, unk.units,
+                                                             strict=True))
+    if not unk.unbalance_station and rotor.unbalances:
+        text += "; known unbalance " + ", ".join(f"{u.me:.4g} kg m at x={u.x:g} m"
+                                                  for u in rotor.unbalances)
+    return text
+
+
+def _staged_start(rotor: Rotor, unk: UnknownSet, fixed: Fixed, data: Measurements,
+                  theta0: np.ndarray, harmonics: int | None, max_iter: int
+                  ) -> tuple[np.ndarray, int, dict[float, tuple], dict[float, tuple], str]:
+    """The forward states at the start; when the forward model fails there at some
+    speeds, a staged start: fit the speeds where it converged (Levenberg-Marquardt on
+    their data alone), then take that estimate as the start of all speeds, repeating while
+    the set of converging speeds grows.
+
+    Returns (start, H, states, refs, path), path being "direct" or "staged: ...".  Raises
+    ConvergenceError naming the speeds that failed and the start values when no stage
+    reaches every speed."""
+    speeds = data.speeds
+    theta = theta0
+    H, states, refs, failed = _forward_at(rotor, unk, theta, speeds, harmonics)
+    if not failed:
+        return theta, int(H), states, refs, "direct"  # type: ignore[arg-type]
+    first = dict(failed)
+    stages: list[str] = []
+    why = ""
+    while True:
+        ok = [float(w) for w in speeds if float(w) not in failed]
+        if not ok:
+            why = "no speed converged to fit first"
+            break
+        log.info("identify: the forward model fails at %s rad/s from %s; fitting %s rad/s "
+                 "first", ", ".join(f"{w:g}" for w in failed), _describe_start(unk, theta, rotor),
+                 ", ".join(f"{w:g}" for w in ok))
+        sub = data.subset(np.isin(data.speed, ok))
+        H_sub = max(int(H), int(sub.harmonic.max()))  # type: ignore[arg-type]
+        evals = [BlockEvaluator(b) for b in make_blocks(fixed, sub, H_sub, refs)]
+        try:
+            theta, *_, status = levenberg_marquardt(
+                evals, theta, [states[e.blk.speed] for e in evals], unk.lower, unk.upper,
+                unk.scale, max_iter=max_iter)
+        except (ConvergenceError, np.linalg.LinAlgError) as exc:
+            why = f"the fit of {', '.join(f'{w:g}' for w in ok)} rad/s failed ({_bare(exc)})"
+            break
+        stages.append(", ".join(f"{w:g}" for w in ok) + f" rad/s ({status})")
+        H, states, refs, now = _forward_at(rotor, unk, theta, speeds, harmonics)
+        if not now:
+            path = "staged: fitted " + "; then ".join(stages) + ", then all speeds"
+            log.info("identify: %s", path)
+            return theta, int(H), states, refs, path  # type: ignore[arg-type]
+        if not set(now) < set(failed):
+            why = (f"after fitting {stages[-1]} the forward model still fails at "
+                   + ", ".join(f"{w:g}" for w in now) + " rad/s from "
+                   + _describe_start(unk, theta, rotor)
+                   + f" ({_bare(next(iter(now.values())))})")
+            break
+        failed = now
+    w0, exc0 = next(iter(first.items()))
+    raise ConvergenceError(
+        f"identify: the forward model (rc.static + rc.periodic_orbit) does not converge at "
+        f"the start at {', '.join(f'{w:g}' for w in first)} rad/s "
+        f"(at {w0:g} rad/s: {_bare(exc0)}); the start: {_describe_start(unk, theta0, rotor)}. "
+        f"The staged start (fitting the converging speeds first) did not help: {why}. "
+        "Pass start= values nearer the expected ones (a misalignment that loads the "
+        "journal, an unbalance estimate), or leave out the failing speeds",
+        solver=getattr(exc0, "solver", "") or "newton", status=getattr(exc0, "status", None))
 
 
 class Problem:
@@ -224,7 +321,20 @@ def identify(
     ModelError
         Bad input (the message names the field).
     ConvergenceError
-        Ipopt failed from every start (with Ipopt's status), or the forward model failed.
+        Ipopt failed from every start (with Ipopt's status), or the forward model failed
+        at the start and the staged start (below) did not recover it.
+
+    Notes
+    -----
+    Start.  The iteration needs the forward model (``rc.static`` and
+    ``rc.periodic_orbit``) at the start at every measured speed.  Where it fails at some
+    speeds (zero misalignment leaves the paper's journal lightly loaded, and its orbit
+    under the known unbalance at 600 rad/s has no converging Fourier solve), the
+    identification starts in stages: it fits the data of the speeds that converged, takes
+    that estimate as the start of all of them, and repeats while more speeds converge.
+    ``result.start_path`` says which path was taken; when no stage reaches every speed the
+    ConvergenceError names the failing speeds, the start values and the forward model's
+    own message.
 
     Examples
     --------
@@ -262,7 +372,11 @@ def identify(
     theta0 = _start_vector(unk, start)
     fixed = Fixed.of(model, unk)
     speeds = data.speeds
-    H, states, refs = _forward_states(rotor, unk, theta0, speeds, harmonics)
+    if harmonics is not None and int(data.harmonic.max()) > harmonics:
+        raise ModelError(f"identify: harmonic {int(data.harmonic.max())}X is beyond the "
+                         f"retained H={harmonics}; pass harmonics= larger")
+    theta0, H, states, refs, start_path = _staged_start(rotor, unk, fixed, data, theta0,
+                                                        harmonics, max_iter)
     if int(data.harmonic.max()) > H:
         raise ModelError(f"identify: harmonic {int(data.harmonic.max())}X is beyond the "
                          f"retained H={H}; pass harmonics= larger")
@@ -276,7 +390,14 @@ def identify(
     for k in range(starts):
         th = theta0 if k == 0 else _random_start(unk, rng)
         try:
-            st = states if k == 0 else _forward_states(rotor, unk, th, speeds, H)[1]
+            if k == 0:
+                st = states
+            else:
+                st, failed = _forward_at(rotor, unk, th, speeds, H)[1::2]
+                if failed:
+                    w, exc = next(iter(failed.items()))
+                    raise ConvergenceError(f"at {w:g} rad/s: {_bare(exc)}",
+                                           solver=exc.solver, status=exc.status)
         except (ConvergenceError, ModelError) as exc:
             log.info("identify start %d: the forward model failed (%s); skipped", k, exc)
             runs.append({"start": k, "status": f"forward model failed: {exc}",
@@ -300,7 +421,9 @@ def identify(
         if prob is not None:
             ok = ok and status in _IPOPT_OK
         info: dict[str, Any] = {"start": k, "status": label, "iterations": iters + it,
-                "objective": float(r @ r)}
+                                "objective": float(r @ r)}
+        if k == 0:
+            info["start_path"] = start_path
         runs.append(info)
         if ok and (best is None or info["objective"] < best[0]):
             best = (info["objective"], th, xs, r, J, info)
@@ -317,7 +440,8 @@ def identify(
         viol = max(viol, float(np.abs(e.static_residual(s_, th)[0]).max() / fixed.force_scale),
                    float(np.abs(e.orbit_residual(s_, U_, th)[0]).max() / fixed.clear.min()))
     result = analyse(unk, data, th, r, J, viol, info, tuple(runs), rank_tol, H,
-                     time.perf_counter() - t0, misfit_p=misfit_p)
+                     time.perf_counter() - t0, misfit_p=misfit_p,
+                     start_path=start_path if info["start"] == 0 else "random start")
     if result.fit_ok is False:
         # a Python caller gets the estimates back: say where it will be seen that they are
         # the best fit of a model that does not explain the data
