@@ -372,6 +372,12 @@ def identify(
     theta0 = _start_vector(unk, start)
     fixed = Fixed.of(model, unk)
     speeds = data.speeds
+    if harmonics is not None and (isinstance(harmonics, bool)
+                                  or not isinstance(harmonics, int | np.integer)
+                                  or harmonics < 1):
+        raise ModelError(f"identify harmonics={fmt(harmonics)} must be an integer >= 1 (the "
+                         "retained harmonics H of the orbit), or None for the forward model's "
+                         "choice")
     if harmonics is not None and int(data.harmonic.max()) > harmonics:
         raise ModelError(f"identify: harmonic {int(data.harmonic.max())}X is beyond the "
                          f"retained H={harmonics}; pass harmonics= larger")

@@ -139,6 +139,7 @@ def test_starts_and_failures(paper_rotor):
     ({"start": {"parallel_y@0.03": 1.0}}, "outside its bounds"),
     ({"approach": "shooting"}, "shooting"),
     ({"misfit_p": 1.0}, r"misfit_p=1\.0 must be in \(0, 1\)"),
+    ({"harmonics": 0}, "harmonics=0 must be an integer >= 1"),
 ])
 def test_bad_input(paper_rotor, kwargs, match):
     data = rc.Measurements.from_rows([(500.0, BEARING_X, 0.0, "static", 0, 1e-5, 0.0, 1e-7)])
