@@ -194,7 +194,8 @@ class Identification:
         return float(self.estimates[self._index(name)])
 
     def error(self, name: str) -> float:
-        """Standard error of one unknown by name."""
+        """Standard error of one unknown by name (assuming the model is right; see
+        :attr:`fit_ok` and :attr:`inflated_standard_errors`)."""
         return float(self.standard_errors[self._index(name)])
 
     def _index(self, name: str) -> int:

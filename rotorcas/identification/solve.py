@@ -20,7 +20,9 @@ exact Hessian through the film force at every sample and speed (expanding the gr
 makes each iteration cheap but costs about 20 s to build).  Both start
 from the forward model (``rc.static`` and ``rc.periodic_orbit``) at the start values.  The
 Fisher information J^T J of the normalised residuals at the answer gives the standard
-errors and the identifiability report (:mod:`rotorcas.identification.result`).
+errors and the identifiability report, and the chi-square of those residuals the goodness
+of fit that says whether the standard errors' premise, a right model, holds
+(:mod:`rotorcas.identification.result`).
 """
 
 from __future__ import annotations
