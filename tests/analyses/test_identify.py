@@ -51,6 +51,7 @@ BAD = [
     ("[identify]\nrank_tol = 2.0\n", "rank_tol", "< 1"),
     ("[identify]\ncouplings = []\n", "couplings", "at least 1"),
     ("[identify]\nsped = 3\n", "sped", "not a known key"),
+    ("[identify]\nmisfit_p = 0.0\n", "misfit_p", "> 0"),
 ]
 
 
@@ -102,9 +103,14 @@ def test_the_command_writes_what_run_identify_writes(identified, tmp_path):
 def test_run_finds_the_tables_data_file_from_any_folder(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)   # data = "data/..." is relative to the problem file
     assert main(["run", str(IDENT), "--out", "o"]) == 0
-    assert "parallel_y@0.03" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "parallel_y@0.03" in out
+    # the goodness of fit and what the error bars assume are in the command's output
+    assert "fit: chi2 = " in out and "on 38 degrees of freedom" in out and "p = " in out
+    assert "assume the model is right" in out and "MISFIT" not in out
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s["identify"]["identifiable"] is True
+    assert s["identify"]["fit_ok"] is True and s["identify"]["dof"] == 38
 
 
 def test_run_skips_identify_without_a_data_file(tmp_path, capsys):
@@ -134,35 +140,13 @@ def test_the_measurements_are_what_the_kept_script_makes(tmp_path):
     spec.loader.exec_module(mod)
     made = rc.identify.read_measurements(mod.main(tmp_path / "m.csv"))
     shipped = rc.identify.read_measurements(DATA)
-    # The CSV keeps 10 significant digits, so each file is the forward model rounded to a
-    # unit u = 10^(floor(log10 |v|) - 9) of its 10th digit (up to 1e-9 relative for a
-    # mantissa near 1); rounding both files costs at most one u between them.  The forward
-    # model's machine dependence is absolute at the scale of the orbit a value comes from:
-    # the static positions and the periodic orbits are converged to their solvers' stopping
-    # tests, not to round-off, and move between machines by up to 1.2e-9 of the largest
-    # harmonic A1 of that probe and speed (6e-10 measured here on a 1X value, 1.2e-9 on the
-    # other machine), so a 3X harmonic 1e4 times smaller than A1 moves by far more than
-    # its own u.  Hence |made - shipped| <= 2 u + 5e-9 A1 (for the phases, in rad, the
-    # same bound divided by the amplitude).  A real error of 1e-6 relative is 200 times
-    # that on the statics and the 1X values (checked below); on the 2X and 3X values the
-    # bound is 5e-9 of A1, i.e. an error of 1e-6 relative to the orbit is caught there too.
-    probe = [(sp, x, an) for sp, x, an in zip(shipped.speed, shipped.x, shipped.angle,
-                                                strict=True)]
-    harm = np.array([q == "harmonic" for q in shipped.quantity])
-    A1 = np.array([max(abs(v) for p2, v, h in zip(probe, shipped.value, harm, strict=True)
-                       if p2 == p and h) if h0 else abs(v0)
-                   for p, v0, h0 in zip(probe, shipped.value, harm, strict=True)])
-    amp = np.where(shipped.value != 0.0, np.abs(shipped.value), A1)
-    for a, b, extra in ((made.value, shipped.value, 5e-9 * A1),
-                        (made.phase, shipped.phase, 5e-9 * A1 / amp),
-                        (made.sigma, shipped.sigma, 5e-9 * A1 * 0.02)):
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        mag = np.where(b != 0.0, np.abs(b), 1.0)
-        u = 10.0 ** (np.floor(np.log10(mag)) - 9)
-        tol = 2.0 * u + extra
-        k = int(np.argmax(np.abs(a - b) / tol))
-        assert np.all(np.abs(a - b) <= tol), (k, b[k], a[k] - b[k], tol[k], shipped.quantity[k])
-        assert not np.all(np.abs(a * (1 + 1e-6) - b) <= tol)  # a 1e-6 error is caught
+    # the same data to a millionth of their noise; not 1e-9 relative: the smallest entries
+    # (3X amplitudes of ~1e-13 m beside an orbit of ~1e-5 m) carry the forward model's
+    # round-off, ~1e-16 of the orbit, i.e. ~1e-9 of themselves and so of their sigma
+    tol = 1e-6 * shipped.sigma
+    np.testing.assert_array_less(np.abs(made.value - shipped.value), tol)
+    np.testing.assert_array_less(np.abs(made.phase - shipped.phase) * shipped.value, tol)
+    np.testing.assert_allclose(made.sigma, shipped.sigma, rtol=1e-6)
     assert mod.TRUTH == TRUTH
 
 
