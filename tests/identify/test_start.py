@@ -37,15 +37,11 @@ def test_zero_start_recovers_combined_offsets(zero_start):
     truth = np.array([COMBINED[n] for n in fit.names])
     assert fit.identifiability.identifiable and fit.fit_ok is True
     assert np.all(np.abs(fit.estimates - truth) <= 3 * fit.standard_errors)
-    # until the forward model converges there, the identification starts in stages
-    assert fit.start_path in ("direct", "staged: fitted 400, 500 rad/s (converged), then "
-                                        "all speeds")
+    # the forward model converges at every speed from the zero start (issue 22)
+    assert fit.start_path == "direct"
     assert fit.summary()["start_path"] == fit.start_path
 
 
-@pytest.mark.xfail(strict=False, reason="rc.periodic_orbit does not converge at 600 rad/s "
-                   "with zero misalignment (residual nan); its robustness is being fixed in "
-                   "rotorcas/periodic, after which the start needs no staging")
 def test_zero_start_forward_model_converges_directly(zero_start):
     assert zero_start.start_path == "direct"
 
