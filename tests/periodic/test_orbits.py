@@ -114,8 +114,22 @@ def test_family_builds_the_same_system(paper_rotor, paper_film, paper_quadratic)
     for name in ("M", "D", "K", "E", "unbalance", "D0"):
         a, b = getattr(fam, name), getattr(paper_film, name)
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12 * np.abs(b).max())
-    # the film model does not use the quadratic coefficients (the last 9 parameters)
-    np.testing.assert_allclose(fam.p[:14], paper_film.p[:14], rtol=1e-9)
+    # the film model does not use the quadratic coefficients (the last 9 parameters).  The
+    # two systems come from two static solves (the family's condensed and warm-started),
+    # each stopped at an out-of-balance of 1e-10 of the load scale (the coupling's
+    # constraint force, ~1.1e3 N): the journal positions then differ by up to
+    # 2e-10 scale / (K_min |s|), and the film coefficients, whose logarithmic sensitivity to
+    # the eccentricity is about 1 + 4 eps^2 / (1 - eps^2) (9.7 at eps 0.83), by that times
+    # the sensitivity: 1.5e-9 here (1.1e-9 and 1.2e-9 measured on two machines).  Twice that
+    # allows the second-order terms; a real error of 1e-7 is still caught
+    eq = paper_film.equilibrium
+    b = eq.bearings[0]
+    scale = max(np.abs(eq.multipliers).max(), 1.0)
+    k_min = np.abs(np.linalg.eigvals(b.K)).min()
+    eps = b.eccentricity
+    rtol = (2 * 2e-10 * scale / (k_min * np.hypot(b.y, b.z))
+            * (1 + 4 * eps**2 / (1 - eps**2)))
+    np.testing.assert_allclose(fam.p[:14], paper_film.p[:14], rtol=rtol)
     quad = RotorFamily(paper_rotor, "quadratic")(500.0)
     np.testing.assert_allclose(quad.p, paper_quadratic.p, rtol=1e-8)
 
