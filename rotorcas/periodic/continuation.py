@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import fmt, positive
+from .._validate import finite, fmt, positive
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
@@ -371,7 +371,17 @@ def continuation(
     positive("tol", tol)
     if not isinstance(max_points, int | np.integer) or max_points < 2:
         raise ModelError(f"max_points must be an integer >= 2, got {fmt(max_points)}")
-    lo, hi = (float(v) for v in speeds)
+    if not 0.0 < finite("harmonic_tol", harmonic_tol) < 1.0:
+        raise ModelError(f"harmonic_tol must be in (0, 1), got {fmt(harmonic_tol)}")
+    try:
+        pair = [float(v) for v in speeds]
+    except (TypeError, ValueError):
+        pair = []
+    if len(pair) != 2:
+        raise ModelError(f"continuation speeds must be (start, end) in rad/s, got "
+                         f"{fmt(speeds)}; to solve at given speeds use rc.sweep or "
+                         "rc.periodic_orbit at each")
+    lo, hi = pair
     positive("continuation start speed", lo)
     positive("continuation end speed", hi)
     if lo == hi:
@@ -387,6 +397,9 @@ def continuation(
     k = int(period_multiple)
     direction = 1.0 if hi > lo else -1.0
     w_ref = abs(hi - lo)
+    if step is not None and not 0.0 < positive("step", step) <= w_ref:
+        raise ModelError(f"step must be in (0, {w_ref:g}] rad/s (the speed range), got "
+                         f"{fmt(step)}")
     ds_max = (step if step is not None else w_ref / 50) / w_ref
 
     from . import max_harmonics, periodic_orbit

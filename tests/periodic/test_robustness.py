@@ -156,3 +156,18 @@ def test_continuation_covers_the_range_where_it_stopped_at_a_spurious_fold():
                             harmonic_tol=1e-6)
     a = orb.harmonics(JOURNAL, n=1).amplitude[0]
     np.testing.assert_allclose(br.amplitude(JOURNAL)[i], a, rtol=1e-5)
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"step": float("nan")}, "step must be finite"),
+    ({"step": 0.0}, "step must be > 0"),
+    ({"step": 1e4}, "step must be in"),
+    ({"speeds": (100.0, 200.0, 300.0)}, r"speeds must be \(start, end\)"),
+    ({"speeds": "fast"}, r"speeds must be \(start, end\)"),
+    ({"harmonic_tol": float("nan")}, "harmonic_tol must be finite"),
+])
+def test_bad_continuation_options_are_refused(kwargs, match):
+    # each of these hung (nan), ran to max_points (0) or failed with a bare ValueError
+    args = {"speeds": (200.0, 300.0), **kwargs}
+    with pytest.raises(ModelError, match=match):
+        rc.continuation(_paper(), **args)
