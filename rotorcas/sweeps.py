@@ -8,26 +8,49 @@ table (one row per point and bearing or station) that writes to CSV.  The execut
 :class:`concurrent.futures.Executor` (a process pool by default) or a
 ``dask.distributed.Client``.
 
-Failures and interrupts: the first block that fails cancels the blocks not yet started and is
-reported at once (a process pool made here also has its workers stopped rather than waited
-for), naming the speed and misalignment; Ctrl-C does the same and re-raises
-KeyboardInterrupt.  The workers ignore SIGINT (the parent stops them) and run with BLAS
-pinned to one thread.  A periodic point whose warm start (the previous misalignment's orbit)
-fails is solved again from scratch (the linear response) before it counts as a failure; the
-table's ``cold_start`` column is True for the points that needed that (the first point of
-each speed has no warm start and is False).
+Failed points do not stop the sweep.  A periodic point whose warm start (the previous
+misalignment's orbit) fails is solved again from scratch (the linear response); the table's
+``cold_start`` column is True for the points that needed that.  When every block has
+answered, each point that failed is retried from its converged neighbours (the nearest
+speeds at the same misalignment, then the nearest misalignments at the same speed): the
+static solve starts from the neighbour's journal positions, the periodic solve from its
+orbit (``periodic_orbit(..., guess=neighbour)``), directly and then through the midpoint
+between the two; the ``retried_from`` column names the neighbour that rescued a point, and a
+rescued point serves as a neighbour in the next round.  A point that still fails is kept as
+rows (one per bearing, or per station and harmonic) with NaN values and its ``reason``: the
+exception type and message, with what was tried.  :attr:`SweepTable.failures` lists those
+points and :attr:`SweepTable.partial` is True.  Only the failures of a solve count so
+(:data:`POINT_ERRORS`: ConvergenceError, ModelError such as a film overload, LinAlgError,
+ArithmeticError, TimeoutError); any other exception is a bug and stops the sweep, with the
+point's speed and misalignment in its notes.
+
+The executor's own failures: a block whose future returns None or is cancelled becomes
+failed rows saying so.  With ``timeout`` (seconds per point) a point that runs longer is
+stopped (SIGALRM, in a process of a pool or in this process's main thread) and fails with a
+TimeoutError, and a block that has not answered ``n_points * timeout + 60`` s after it
+started (a worker stuck inside a compiled call, or a thread pool or Dask worker, where no
+alarm can be set) is given up: its points fail and, in a process pool made here, its worker
+is stopped when the sweep ends.  A worker process that dies (BrokenExecutor: killed, out of
+memory) breaks the pool: the sweep stops with a ConvergenceError naming the speed.  A block
+that raises stops the sweep at once: the blocks not yet started are cancelled (a process pool
+made here also has its workers stopped rather than waited for); Ctrl-C does the same and
+re-raises KeyboardInterrupt.  The workers ignore SIGINT (the parent stops them) and run with
+BLAS pinned to one thread.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import logging
 import os
 import pickle
 import signal
-from collections.abc import Sequence
+import threading
+import time
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import (
-    FIRST_EXCEPTION,
+    FIRST_COMPLETED,
     BrokenExecutor,
     Executor,
     Future,
@@ -40,14 +63,25 @@ from typing import Any
 import numpy as np
 
 from ._validate import choice, finite, fmt, positive
-from .errors import ConvergenceError, ModelError
+from .errors import ConvergenceError, ModelError, RotorcasError
 from .model.rotor import Rotor
 from .problem import Problem
 from .results import Result
 
-__all__ = ["SweepTable", "sweep"]
+__all__ = ["POINT_ERRORS", "SweepTable", "sweep"]
 
 ANALYSES = ("static", "periodic")
+
+#: the exceptions of a solve that make a point a failed row; anything else is a bug and stops
+#: the sweep
+POINT_ERRORS: tuple[type[BaseException], ...] = (RotorcasError, np.linalg.LinAlgError,
+                                                 ArithmeticError, TimeoutError)
+
+#: seconds a block may take beyond ``n_points * timeout`` before it is given up (a worker's
+#: first block also compiles the rotor's functions)
+GRACE = 60.0
+#: how often (s) the parent looks at the clock while it waits with a timeout
+_POLL = 0.2
 
 _WORKER_CACHE: dict[str, Any] = {}
 
@@ -75,6 +109,18 @@ class SweepTable(Result):
     ``analysis`` says what was swept ("static" or "periodic") and ``clearances`` holds
     (bearing station m, clearance m) of each bearing, for the journal-locus figure.  The
     table writes itself (``to_csv``, 10 significant digits; ``to_dataframe``; ``save``).
+    The ``reason`` column is empty for the points that converged; a point that failed has
+    NaN values and the exception that stopped it there (see :attr:`failures`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tab = SweepTable({"speed_rad_s": np.array([300.0, 500.0]),
+    ...                   "misalignment_m": np.array([0.0, 0.0]),
+    ...                   "y_m": np.array([1e-6, np.nan]),
+    ...                   "reason": np.array(["", "ConvergenceError: no equilibrium"])})
+    >>> tab.partial, tab.n_points, tab.failures[0]["reason"]
+    (True, 2, 'ConvergenceError: no equilibrium')
     """
 
     columns: dict[str, np.ndarray]
@@ -90,6 +136,36 @@ class SweepTable(Result):
         """The table as a list of dicts."""
         names = list(self.columns)
         return [{k: self.columns[k][i].item() for k in names} for i in range(self.n_rows)]
+
+    @property
+    def n_points(self) -> int:
+        """Number of grid points (speed, misalignment)."""
+        return len(self._points(np.ones(self.n_rows, dtype=bool)))
+
+    @property
+    def failures(self) -> list[dict[str, Any]]:
+        """The points that failed: speed (rad/s), misalignment (m) and reason, in order."""
+        reason = self.columns.get("reason")
+        if reason is None:
+            return []
+        return [{"speed_rad_s": w, "misalignment_m": m, "reason": r}
+                for (w, m), r in self._points(reason != "").items()]
+
+    @property
+    def partial(self) -> bool:
+        """True when some point failed (its rows hold NaN and a reason)."""
+        return bool(self.failures)
+
+    def _points(self, sel: np.ndarray) -> dict[tuple[float, float], str]:
+        c = self.columns
+        if not self.n_rows:
+            return {}
+        reason = c.get("reason", np.full(self.n_rows, ""))
+        out: dict[tuple[float, float], str] = {}
+        for w, m, r in zip(c["speed_rad_s"][sel], c["misalignment_m"][sel], reason[sel],
+                           strict=True):
+            out.setdefault((float(w), float(m)), str(r))
+        return out
 
 
 def _offsets(model: Any, value: Any, coupling: int) -> np.ndarray:
@@ -109,6 +185,70 @@ def _offsets(model: Any, value: Any, coupling: int) -> np.ndarray:
     return b
 
 
+def _label(value: Any, b: np.ndarray, coupling: int) -> float:
+    """The misalignment column's value: the parallel Y offset, m."""
+    if value is not None:
+        return float(np.atleast_1d(np.asarray(value, dtype=float))[0])
+    return float(b[4 * coupling]) if b.size else 0.0
+
+
+def _where(speed: float, label: float) -> str:
+    return f"sweep point speed={speed:g} rad/s, misalignment={label:g} m"
+
+
+def _reason(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {exc}"
+
+
+@dataclass
+class _Seed:
+    """What a failed neighbour's retry starts from: a converged point's offsets and journal
+    positions, and (periodic) its orbit's period and coefficients."""
+
+    speed: float
+    label: float
+    offsets: np.ndarray
+    journals: np.ndarray
+    period: float = 0.0
+    period_multiple: int = 1
+    coefficients: np.ndarray | None = None
+
+
+@dataclass
+class _Point:
+    """One grid point's answer as a worker returns it: its rows, and a seed if it converged
+    or the reason it failed."""
+
+    speed: float
+    index: int  # position in the misalignment list
+    rows: list[dict[str, Any]]
+    seed: _Seed | None = None
+    reason: str = ""
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: float | None) -> Iterator[None]:
+    """Raise TimeoutError in the block after ``seconds`` (SIGALRM: the main thread of a
+    process only, and only when nobody else uses the alarm; elsewhere the parent's deadline
+    on the block is the limit)."""
+    if (seconds is None or not hasattr(signal, "setitimer")
+            or threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGALRM) not in (signal.SIG_DFL, signal.SIG_IGN)):
+        yield
+        return
+
+    def fire(signum: int, frame: Any) -> None:
+        raise TimeoutError(f"no answer within timeout={seconds:g} s")
+
+    old = signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
 def _worker_state(key: str, payload: bytes, nonlinearity: str) -> Any:
     state = _WORKER_CACHE.get(key)
     if state is None:
@@ -120,65 +260,179 @@ def _worker_state(key: str, payload: bytes, nonlinearity: str) -> Any:
     return state
 
 
+def _stations(model: Any, x: float | None) -> list[float]:
+    return [x] if x is not None else [float(xb) for _, xb, _ in model.bearings]
+
+
+def _static_rows(model: Any, speed: float, label: float, s: np.ndarray | None,
+                 retried_from: str = "", reason: str = "") -> list[dict[str, Any]]:
+    """One row per bearing; ``s`` None: the NaN rows of a failed point."""
+    rows = []
+    for j, (_, xb, brg) in enumerate(model.bearings):
+        if s is None:
+            y = z = ecc = theta = F0 = float("nan")
+        else:
+            y, z = float(s[2 * j]), float(s[2 * j + 1])
+            F = np.asarray(brg.force(y, z, 0.0, 0.0, speed), dtype=float)
+            ecc, theta = np.hypot(y, z) / brg.clearance, float(np.degrees(np.arctan2(F[1], F[0])))
+            F0 = float(np.hypot(*F))
+        rows.append({"speed_rad_s": speed, "misalignment_m": label, "bearing_x_m": xb,
+                     "y_m": y, "z_m": z, "eccentricity": ecc, "theta_deg": theta,
+                     "F_J0_N": F0, "retried_from": retried_from, "reason": reason})
+    return rows
+
+
+def _orbit_rows(model: Any, speed: float, label: float, orb: Any, x: float | None, n: int,
+                cold: bool = False, retried_from: str = "", reason: str = ""
+                ) -> list[dict[str, Any]]:
+    """One row per station and harmonic; ``orb`` None: the NaN rows of a failed point."""
+    rows = []
+    nan = np.full((n, 2), np.nan)
+    for xs in _stations(model, x):
+        h = orb.harmonics(xs, n) if orb is not None else None
+        amp, ph = (h.amplitude, h.phase) if h is not None else (nan, nan)
+        for k in range(n):
+            rows.append({"speed_rad_s": speed, "misalignment_m": label, "x_m": xs,
+                         "harmonic": k + 1, "amplitude_y_m": amp[k, 0],
+                         "amplitude_z_m": amp[k, 1], "phase_y_rad": ph[k, 0],
+                         "phase_z_rad": ph[k, 1],
+                         "stable": _stable(orb.stable) if orb is not None else None,
+                         "cold_start": cold, "retried_from": retried_from, "reason": reason})
+    return rows
+
+
+def _failed(analysis: str, model: Any, speed: float, index: int, label: float,
+            x: float | None, n: int, reason: str) -> _Point:
+    rows = (_static_rows(model, speed, label, None, reason=reason) if analysis == "static"
+            else _orbit_rows(model, speed, label, None, x, n, reason=reason))
+    return _Point(speed, index, rows, reason=reason)
+
+
+def _orbit_seed(orb: Any, speed: float, label: float, b: np.ndarray,
+                s: np.ndarray) -> _Seed:
+    return _Seed(speed, label, b, s, orb.period, orb.period_multiple,
+                 np.asarray(orb.coefficients))
+
+
+def _periodic_point(fam: Any, speed: float, b: np.ndarray, guess: Any
+                    ) -> tuple[Any, np.ndarray, bool]:
+    """(orbit, journal positions, cold): from ``guess`` (the previous misalignment's orbit),
+    then, if that fails, from the linear response."""
+    from .periodic import periodic_orbit
+
+    system = fam(speed, b)
+    s, _ = fam.journals(speed, b)
+    try:
+        return periodic_orbit(system, guess=guess), s, False
+    except ConvergenceError as exc:
+        if guess is None:
+            raise
+        # the previous misalignment's orbit can be too far from this one: a point fails
+        # only if it fails on its own too
+        log.info("sweep point speed=%g rad/s: the warm start failed (%s); solving it cold",
+                 speed, exc)
+        try:
+            return periodic_orbit(system), s, True
+        except ConvergenceError as exc2:
+            raise ConvergenceError(f"{exc2} (warm-started from the previous misalignment "
+                                   "and from the linear response)") from None
+
+
 def _block(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: float,
            misalignments: list[Any], coupling: int, x: float | None,
-           n_harmonics: int) -> list[dict[str, Any]]:
+           n_harmonics: int, timeout: float | None = None) -> list[_Point]:
     """All misalignments at one speed; runs in a worker."""
     state = _worker_state(f"{key}:{nonlinearity}", payload, nonlinearity)
     fam = state["family"]
     fam.forget()  # a block's answer must not depend on which worker ran which block before
     model = fam.model
-    rows: list[dict[str, Any]] = []
+    out: list[_Point] = []
     guess = None
-    for mis in misalignments:
+    for i, mis in enumerate(misalignments):
         b = _offsets(model, mis, coupling)
-        label = (float(np.atleast_1d(np.asarray(mis, dtype=float))[0]) if mis is not None
-                 else float(b[4 * coupling]) if b.size else 0.0)
-        where = f"sweep point speed={speed:g} rad/s, misalignment={label:g} m"
-        if analysis == "static":
-            try:
-                s, _ = fam.journals(speed, b)
-            except (ConvergenceError, ModelError) as exc:
-                err = ConvergenceError if isinstance(exc, ConvergenceError) else ModelError
-                raise err(f"{where}: {exc}") from None
-            for j, (_, xb, brg) in enumerate(model.bearings):
-                y, z = s[2 * j], s[2 * j + 1]
-                F = np.asarray(brg.force(y, z, 0.0, 0.0, speed), dtype=float)
-                rows.append({"speed_rad_s": speed, "misalignment_m": label, "bearing_x_m": xb,
-                             "y_m": y, "z_m": z, "eccentricity": np.hypot(y, z) / brg.clearance,
-                             "theta_deg": float(np.degrees(np.arctan2(F[1], F[0]))),
-                             "F_J0_N": float(np.hypot(*F))})
-        else:
-            from .periodic import periodic_orbit
+        label = _label(mis, b, coupling)
+        try:
+            with _time_limit(timeout):
+                if analysis == "static":
+                    s, _ = fam.journals(speed, b)
+                    out.append(_Point(speed, i, _static_rows(model, speed, label, s),
+                                      _Seed(speed, label, b, s)))
+                else:
+                    orb, s, cold = _periodic_point(fam, speed, b, guess)
+                    guess = orb
+                    out.append(_Point(speed, i, _orbit_rows(model, speed, label, orb, x,
+                                                            n_harmonics, cold),
+                                      _orbit_seed(orb, speed, label, b, s)))
+        except POINT_ERRORS as exc:
+            log.info("%s failed: %s", _where(speed, label), exc)
+            out.append(_failed(analysis, model, speed, i, label, x, n_harmonics,
+                               _reason(exc)))
+        except Exception as exc:  # a bug: stop the sweep, saying where
+            exc.add_note(f"at the {_where(speed, label)}")
+            raise
+    return out
 
-            system = fam(speed, b)
-            cold = False  # True: the warm start failed and the point was solved from scratch
+
+def _from_seed(fam: Any, analysis: str, speed: float, b: np.ndarray, seed: _Seed,
+               midpoint: bool) -> tuple[Any, np.ndarray]:
+    """The point solved from a neighbour's solution, directly or through the midpoint
+    between them (a two-step continuation): (orbit or None, journal positions)."""
+    steps = [(speed, b)]
+    if midpoint:
+        steps.insert(0, (0.5 * (speed + seed.speed), 0.5 * (b + seed.offsets)))
+    s = seed.journals
+    if analysis == "static":
+        for w, bb in steps:
+            s, _, _ = fam.statics.solve(w, bb, s0=s)
+        return None, s
+    from .periodic import PeriodicOrbit, periodic_orbit
+
+    if seed.coefficients is None:
+        raise ModelError("a periodic retry needs a neighbour's orbit, got a static seed")
+    guess = PeriodicOrbit(speed=seed.speed, period=seed.period,
+                          period_multiple=seed.period_multiple, method="fourier",
+                          coefficients=seed.coefficients,
+                          floquet_multipliers=np.zeros(0, complex), stable=None,
+                          stability_loss=None, system=fam(seed.speed, seed.offsets))
+    for k, (w, bb) in enumerate(steps):
+        last = k == len(steps) - 1
+        guess = periodic_orbit(fam(w, bb), guess=guess, floquet=last)
+    s, _ = fam.journals(speed, b)
+    return guess, s
+
+
+def _retry(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: float,
+           index: int, mis: Any, coupling: int, x: float | None, n_harmonics: int,
+           timeout: float | None, reason: str, seeds: list[_Seed]) -> _Point:
+    """A failed point again, from each converged neighbour in turn; runs in a worker."""
+    fam = _worker_state(f"{key}:{nonlinearity}", payload, nonlinearity)["family"]
+    fam.forget()
+    model = fam.model
+    b = _offsets(model, mis, coupling)
+    label = _label(mis, b, coupling)
+    tried = []
+    for seed in seeds:
+        frm = f"speed={seed.speed:g} rad/s, misalignment={seed.label:g} m"
+        for midpoint in (False, True):
             try:
-                orb = periodic_orbit(system, guess=guess)
-            except ConvergenceError as exc:
-                if guess is None:
-                    raise ConvergenceError(f"{where}: {exc}") from None
-                # the previous misalignment's orbit can be too far from this one: a point
-                # fails only if it fails on its own too
-                log.info("%s: the warm start failed (%s); solving it cold", where, exc)
-                try:
-                    orb = periodic_orbit(system)
-                except ConvergenceError as exc2:
-                    raise ConvergenceError(f"{where}: {exc2} (warm-started from the "
-                                           "previous misalignment and from the linear "
-                                           "response)") from None
-                cold = True
-            guess = orb
-            stations = [x] if x is not None else [xb for _, xb, _ in model.bearings]
-            for xs in stations:
-                h = orb.harmonics(xs, n_harmonics)
-                for k in range(n_harmonics):
-                    rows.append({"speed_rad_s": speed, "misalignment_m": label, "x_m": xs,
-                                 "harmonic": k + 1, "amplitude_y_m": h.amplitude[k, 0],
-                                 "amplitude_z_m": h.amplitude[k, 1], "phase_y_rad": h.phase[k, 0],
-                                 "phase_z_rad": h.phase[k, 1],
-                                 "stable": _stable(orb.stable), "cold_start": cold})
-    return rows
+                with _time_limit(timeout):
+                    orb, s = _from_seed(fam, analysis, speed, b, seed, midpoint)
+            except POINT_ERRORS as exc:
+                tried.append(f"from {frm}{' via the midpoint' if midpoint else ''}: "
+                             f"{_reason(exc)}")
+                continue
+            except Exception as exc:
+                exc.add_note(f"at the {_where(speed, label)}, retried from {frm}")
+                raise
+            log.info("%s: converged from its neighbour at %s", _where(speed, label), frm)
+            if orb is None:
+                return _Point(speed, index, _static_rows(model, speed, label, s, frm),
+                              _Seed(speed, label, b, s))
+            return _Point(speed, index, _orbit_rows(model, speed, label, orb, x,
+                                                    n_harmonics, retried_from=frm),
+                          _orbit_seed(orb, speed, label, b, s))
+    reason = f"{reason}; retried {'; '.join(tried)}"
+    return _failed(analysis, model, speed, index, label, x, n_harmonics, reason)
 
 
 def _stable(verdict: Any) -> Any:
@@ -216,37 +470,125 @@ def _stop(pool: Any, futures: list[Future[Any]], owned: bool) -> None:
         proc.join(timeout=5)
 
 
-def _gather(pool: Any, owned: bool, args: list[tuple[Any, ...]],
-            progress: Any) -> list[list[dict[str, Any]]]:
-    futures: list[Future[Any]] = []
-    try:
-        # submitted inside the try: a Ctrl-C while blocks are still being handed out must
-        # stop the workers already running too (the pool's exit handler would wait for them)
-        for a in args:
-            futures.append(pool.submit(_block, *a))
-        speed = {f: a[4] for f, a in zip(futures, args, strict=True)}
-        pending = set(futures)
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_EXCEPTION)
-            for f in done:
-                exc = f.exception()
-                if isinstance(exc, BrokenExecutor):
-                    raise ConvergenceError(
-                        f"a sweep worker process died (killed, out of memory or crashed) with "
-                        f"the block at {speed[f]:g} rad/s pending; run the sweep with "
-                        "executor='serial' (--executor serial) to see the error",
-                        solver="sweep", status="worker died") from exc
-                if exc is not None:
-                    raise exc
-            if progress is not None:
-                progress(len(futures) - len(pending), len(futures))
-        out = [f.result() for f in futures]
-    except BaseException:
-        _stop(pool, futures, owned)
-        raise
-    if owned:
-        pool.shutdown()
-    return out
+@dataclass
+class _Task:
+    """A call for the executor; ``fallback(reason)`` is its answer when none comes."""
+
+    fn: Callable[..., Any]
+    args: tuple[Any, ...]
+    what: str  # "the block at 300 rad/s"
+    n_points: int
+    fallback: Callable[[str], Any]
+
+
+class _Runner:
+    """Hands tasks to the executor (or runs them here) and turns a missing answer into the
+    task's fallback; remembers whether a task was given up while still running."""
+
+    def __init__(self, pool: Any, owned: bool, timeout: float | None) -> None:
+        self.pool, self.owned, self.timeout = pool, owned, timeout
+        self.abandoned = False
+
+    def run(self, tasks: list[_Task], progress: Any = None) -> list[Any]:
+        if self.pool is None:
+            out = []
+            for k, t in enumerate(tasks):
+                res = t.fn(*t.args)
+                out.append(t.fallback(f"{t.what} returned None") if res is None else res)
+                if progress is not None:
+                    progress(k + 1, len(tasks))
+            return out
+        return self._gather(tasks, progress)
+
+    def _settle(self, f: Future[Any], t: _Task) -> Any:
+        if f.cancelled():
+            return t.fallback(f"CancelledError: the executor cancelled {t.what}")
+        exc = f.exception()
+        if isinstance(exc, BrokenExecutor):
+            raise ConvergenceError(
+                f"a sweep worker process died (killed, out of memory or crashed) with "
+                f"{t.what} pending; run the sweep with executor='serial' (--executor "
+                "serial) to see the error", solver="sweep", status="worker died") from exc
+        if exc is not None:
+            exc.add_note(f"in {t.what} of the sweep")
+            raise exc
+        res = f.result()
+        if res is None:
+            return t.fallback(f"the worker returned None instead of {t.what}'s rows")
+        return res
+
+    def _gather(self, tasks: list[_Task], progress: Any) -> list[Any]:
+        futures: list[Future[Any]] = []
+        out: list[Any] = [None] * len(tasks)
+        try:
+            # submitted inside the try: a Ctrl-C while blocks are still being handed out
+            # must stop the workers already running too (the pool's exit handler would
+            # wait for them)
+            for t in tasks:
+                futures.append(self.pool.submit(t.fn, *t.args))
+            index = {f: k for k, f in enumerate(futures)}
+            started: dict[Future[Any], float] = {}
+            pending = set(futures)
+            poll = _POLL if self.timeout is not None else None
+            while pending:
+                done, pending = wait(pending, timeout=poll, return_when=FIRST_COMPLETED)
+                for f in done:
+                    out[index[f]] = self._settle(f, tasks[index[f]])
+                if self.timeout is not None:
+                    self._deadlines(pending, started, index, tasks, out)
+                if progress is not None and done:
+                    progress(len(futures) - len(pending), len(futures))
+        except BaseException:
+            _stop(self.pool, futures, self.owned)
+            raise
+        return out
+
+    def _deadlines(self, pending: set[Future[Any]], started: dict[Future[Any], float],
+                   index: dict[Future[Any], int], tasks: list[_Task], out: list[Any]) -> None:
+        """Give up the tasks that have run past their deadline."""
+        assert self.timeout is not None
+        now = time.monotonic()
+        for f in list(pending):
+            if f.running():
+                started.setdefault(f, now)
+            t = tasks[index[f]]
+            limit = t.n_points * self.timeout + GRACE
+            if f in started and now - started[f] > limit:
+                f.cancel()
+                pending.discard(f)
+                self.abandoned = True
+                fate = ("its worker is stopped when the sweep ends" if self.owned
+                        else "it may still be running in the executor")
+                log.warning("sweep: %s gave no answer within %g s; %s", t.what, limit, fate)
+                out[index[f]] = t.fallback(
+                    f"TimeoutError: {t.what} gave no answer within {limit:g} s of starting "
+                    f"(timeout={self.timeout:g} s per point, {t.n_points} points, plus "
+                    f"{GRACE:g} s); {fate}")
+
+    def close(self) -> None:
+        if self.owned:
+            if self.abandoned:  # a worker still runs a block given up: stop it, not wait
+                _stop(self.pool, [], True)
+            else:
+                self.pool.shutdown()
+
+
+def _neighbours(grid: list[list[_Point]], i: int, j: int, speeds: list[float],
+                tried: set[tuple[int, int]]) -> list[tuple[int, int]]:
+    """The converged points nearest to (i, j) not tried yet: the nearest speed on each side
+    at the same misalignment, then the nearest misalignment on each side at the same speed."""
+    out = []
+    for side in (-1.0, 1.0):
+        ks = [k for k in range(len(speeds)) if grid[k][j].seed is not None
+              and side * (speeds[k] - speeds[i]) > 0]
+        if ks:
+            out.append((min(ks, key=lambda k: abs(speeds[k] - speeds[i])), j))
+    for side in (-1, 1):
+        js = [m for m in range(len(grid[i])) if grid[i][m].seed is not None
+              and side * (m - j) > 0]
+        if js:
+            out.append((i, min(js, key=lambda m: abs(m - j))))
+    return [p for p in out if p not in tried]
 
 
 def sweep(
@@ -260,8 +602,13 @@ def sweep(
     x: float | None = None,
     harmonics: int = 3,
     progress: Any = None,
+    timeout: float | None = None,
 ) -> SweepTable:
     """Evaluate a grid of speeds x misalignments.
+
+    A point that fails is retried from its converged neighbours and, if it still fails,
+    kept as rows with NaN values and a ``reason`` (the module's docstring says how): the
+    sweep finishes, and ``table.partial`` / ``table.failures`` say what is missing.
 
     Parameters
     ----------
@@ -289,15 +636,22 @@ def sweep(
         "periodic": 1X..nX.
     progress : callable, optional
         ``progress(done_speeds, total_speeds)``.
+    timeout : float, optional
+        Seconds a point (each retry of it too) may take before it fails with a
+        TimeoutError; default: no limit.
 
     Returns
     -------
     SweepTable
+        Its ``reason`` column is empty for the converged points; ``retried_from`` names the
+        neighbour a retried point converged from.
     """
     choice("sweep analysis", analysis, ANALYSES)
     speeds = [positive("sweep speed", s) for s in speeds]
     if not speeds:
         raise ModelError("sweep needs at least one speed")
+    if timeout is not None:
+        timeout = positive("sweep timeout (seconds per point)", timeout)
     rotor = problem.rotor if isinstance(problem, Problem) else problem
     if not isinstance(rotor, Rotor):
         raise ModelError(f"sweep needs a Problem or a Rotor, got {problem!r}")
@@ -322,20 +676,95 @@ def sweep(
                 kind = "parallel" if j < 2 else "angular"
                 within(f"sweep misalignment ({kind})", kind, finite("misalignment", v),
                        zero=True, signed=True)
+    mis = list(misalignments)
+    labels = [_label(m, _offsets(model, m, coupling), coupling) for m in mis]
     payload = pickle.dumps(rotor)
     key = hashlib.sha1(payload).hexdigest()
-    args = [(key, payload, analysis, nonlinearity, float(w), list(misalignments), coupling, x,
-             harmonics) for w in speeds]
+
+    def failed(i: int, j: int, reason: str) -> _Point:
+        return _failed(analysis, model, speeds[i], j, labels[j], x, harmonics, reason)
+
+    def block_fallback(i: int) -> Callable[[str], list[_Point]]:
+        return lambda reason: [failed(i, j, reason) for j in range(len(mis))]
+
+    tasks = [_Task(_block, (key, payload, analysis, nonlinearity, float(w), mis, coupling, x,
+                            harmonics, timeout), f"the block at {w:g} rad/s", len(mis),
+                   block_fallback(i)) for i, w in enumerate(speeds)]
     pool, owned = _executor(executor)
-    blocks: list[list[dict[str, Any]]] = []
-    if pool is None:
-        for i, a in enumerate(args):
-            blocks.append(_block(*a))
-            if progress is not None:
-                progress(i + 1, len(args))
-    else:
-        blocks = _gather(pool, owned, args, progress)
-    rows = [r for block in blocks for r in block]
+    runner = _Runner(pool, owned, timeout)
+    try:
+        grid = [_placed(answer, i, speeds[i], len(mis), failed)
+                for i, answer in enumerate(runner.run(tasks, progress))]
+        _retry_failed(runner, grid, speeds, mis, labels, failed,
+                      (key, payload, analysis, nonlinearity), (coupling, x, harmonics, timeout))
+    except BaseException:
+        if pool is not None:
+            _stop(pool, [], owned)
+        raise
+    runner.close()
+    rows = [r for line in grid for p in line for r in p.rows]
     names = list(rows[0]) if rows else []
-    return SweepTable({k: np.array([r[k] for r in rows]) for k in names}, analysis,
-                      tuple((float(xb), float(brg.clearance)) for _, xb, brg in model.bearings))
+    tab = SweepTable({k: np.array([r[k] for r in rows]) for k in names}, analysis,
+                     tuple((float(xb), float(brg.clearance)) for _, xb, brg in model.bearings))
+    bad = [p for line in grid for p in line if p.reason]
+    if bad:
+        log.warning("sweep: %d of %d points failed (NaN rows, reason column); first: %s, %s",
+                    len(bad), len(speeds) * len(mis), _where(bad[0].speed, labels[bad[0].index]),
+                    bad[0].reason)
+    return tab
+
+
+def _placed(answer: Any, i: int, speed: float, n: int,
+            failed: Callable[[int, int, str], _Point]) -> list[_Point]:
+    """A block's answer as one point per misalignment; what a worker left out (a malformed
+    answer) is a failed point saying so."""
+    line: list[_Point | None] = [None] * n
+    if isinstance(answer, list):
+        for p in answer:
+            if isinstance(p, _Point) and 0 <= p.index < n and p.speed == speed:
+                line[p.index] = p
+    what = f"a list of {n} sweep points" if isinstance(answer, list) else type(answer).__name__
+    return [p if p is not None else failed(i, j, f"the worker's answer for the block at "
+                                                 f"{speed:g} rad/s has no row for this point "
+                                                 f"(got {what})")
+            for j, p in enumerate(line)]
+
+
+def _retry_failed(runner: _Runner, grid: list[list[_Point]], speeds: list[float],
+                  mis: list[Any], labels: list[float],
+                  failed: Callable[[int, int, str], _Point], head: tuple[Any, ...],
+                  tail: tuple[Any, ...]) -> None:
+    """Retry each failed point from its converged neighbours, round after round while a
+    round rescues a point (which may then be the neighbour of another)."""
+    coupling, x, harmonics, timeout = tail
+    tried: dict[tuple[int, int], set[tuple[int, int]]] = {}
+    while True:
+        jobs = []
+        for i, line in enumerate(grid):
+            for j, p in enumerate(line):
+                if not p.reason:
+                    continue
+                near = _neighbours(grid, i, j, speeds, tried.setdefault((i, j), set()))
+                if near:
+                    tried[(i, j)].update(near)
+                    jobs.append((i, j, [grid[k][m].seed for k, m in near]))
+        if not jobs:
+            return
+        log.info("sweep: retrying %d failed points from their converged neighbours", len(jobs))
+        def fallback(i: int, j: int) -> Callable[[str], _Point]:
+            before = grid[i][j].reason
+            return lambda reason: failed(i, j, f"{before}; {reason}")
+
+        tasks = [_Task(_retry, (*head, speeds[i], j, mis[j], coupling, x, harmonics, timeout,
+                                grid[i][j].reason, seeds),
+                       f"the retry of the {_where(speeds[i], labels[j])}", 2 * len(seeds),
+                       fallback(i, j))
+                 for i, j, seeds in jobs]
+        answers = runner.run(tasks)
+        rescued = 0
+        for (i, j, _), p in zip(jobs, answers, strict=True):
+            if isinstance(p, _Point) and p.index == j:
+                grid[i][j] = p
+                rescued += not p.reason
+        if not rescued:
+            return
