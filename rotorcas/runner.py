@@ -11,10 +11,14 @@ contributes its ``summary()`` to ``summary.json`` (numbers with units in the key
 was done, and an existing summary.json in the folder is merged into (one analysis at a time
 accumulates).  Its ``"run"`` section says what this run was asked for (``analyses``), what
 finished (``completed``) and its ``state``: "running" while it runs (so the folder of a run
-that was killed says so), then "complete", "interrupted" (Ctrl-C: KeyboardInterrupt, a
-transient interrupted by it is saved first) or "failed" (with ``error``).  An analysis whose
+that was killed says so), then "complete", "partial" (every analysis ran, but one has holes:
+a sweep with failed points, listed under ``partial``), "interrupted" (Ctrl-C:
+KeyboardInterrupt, a transient interrupted by it is saved first; or the standard output was
+closed, BrokenPipeError, which the run re-raises after it has recorded the analysis that
+finished, with ``stopped`` saying so) or "failed" (with ``error``).  An analysis whose
 result falls short of what was asked (a continuation that stopped before its end speed) is
-saved, marked incomplete, and stops the run with a ConvergenceError.
+saved, marked incomplete, and stops the run with a ConvergenceError.  A problem without an
+analysis table is refused (ModelError) rather than run to no effect.
 """
 
 from __future__ import annotations
@@ -89,12 +93,26 @@ def run_problem(problem: Problem, out: str | Path, analyses: list[str] | None = 
     (also written to ``out/summary.json``).
     """
     out = Path(out)
-    say = echo or log.info
+    closed = False
+
+    def say(line: str) -> None:
+        nonlocal closed
+        try:
+            (echo or log.info)(line)
+        except BrokenPipeError:
+            closed = True
+            raise
+
     overrides = overrides or {}
     todo = [a for a in ANALYSES if a in problem.analyses] if analyses is None else list(analyses)
     for name in todo:
         if name not in ANALYSES:
             raise ModelError(f"unknown analysis {name!r}; known: {', '.join(ANALYSES)}")
+    if not todo:
+        file = problem.path if problem.path is not None else f"problem {problem.name!r}"
+        raise ModelError(f"{file}: has no analysis table, so there is nothing to run; add one "
+                         f"of {', '.join(f'[{a}]' for a in ANALYSES)}, or run one analysis "
+                         "with its options as flags (e.g. 'rotorcas static FILE --speed 500')")
     # every analysis's options first: a bad setting fails before the first solve
     options = {name: problem.options(name, overrides.get(name)) for name in todo}
     try:
@@ -123,6 +141,17 @@ def run_problem(problem: Problem, out: str | Path, analyses: list[str] | None = 
             state["state"] = "interrupted"
             write()
             raise
+        except BrokenPipeError as exc:
+            if not closed:  # not the printed lines' pipe: a failure like any other
+                _failed(state, exc, write)
+                raise
+            # the reader of the printed lines went away (``| head -1``): not the run's
+            # failure; it stops there, as Unix tools do, and says how far it got
+            done = set(state["completed"]) == set(todo)
+            state["state"] = _final(state) if done else "interrupted"
+            state["stopped"] = "standard output closed (broken pipe)"
+            write()
+            raise
         except BaseException as exc:
             if ctrl_c.pressed:
                 # a compiled CasADi call can swallow the KeyboardInterrupt and fail in its
@@ -130,13 +159,22 @@ def run_problem(problem: Problem, out: str | Path, analyses: list[str] | None = 
                 state["state"] = "interrupted"
                 write()
                 raise KeyboardInterrupt from exc
-            state["state"] = "failed"
-            state["error"] = f"{type(exc).__name__}: {exc}"
-            write()
+            _failed(state, exc, write)
             raise
-    state["state"] = "complete"
+    state["state"] = _final(state)
     write()
     return summary
+
+
+def _failed(state: dict[str, Any], exc: BaseException, write: Callable[[], None]) -> None:
+    state["state"] = "failed"
+    state["error"] = f"{type(exc).__name__}: {exc}"
+    write()
+
+
+def _final(state: dict[str, Any]) -> str:
+    """The state of a run that did every analysis: "partial" when one has holes."""
+    return "partial" if state.get("partial") else "complete"
 
 
 class _CtrlC:
@@ -204,17 +242,26 @@ def _run_all(problem: Problem, out: Path, todo: list[str], options: dict[str, An
         if short:
             sec["completed"] = False
             sec["incomplete"] = short
+        holes = decl.partial(result) if decl.partial and not short else None
+        if holes:
+            sec["partial"] = holes
         result.save(out, **(decl.figure_kw(ctx) if decl.figure_kw else {}))
+        summary[name] = sec
+        stopped = decl.interrupted is not None and decl.interrupted(result)
+        if not short and not stopped:
+            state["completed"].append(name)
+            if holes:
+                state.setdefault("partial", []).append(name)
+        # recorded before it is printed: a closed standard output (BrokenPipeError) must
+        # not lose an analysis that finished
+        write()
         for line in decl.echo(result, sec):
             say(line)
-        summary[name] = sec
-        if decl.interrupted is not None and decl.interrupted(result):
-            write()
+        if holes:
+            say(f"{name}: partial: {holes}")
+        if stopped:
             say(f"{name}: interrupted; what it computed is saved")
             raise KeyboardInterrupt
-        if not short:
-            state["completed"].append(name)
-        write()
         if ctrl_c.pressed:  # swallowed inside a call that then finished: stop here
             raise KeyboardInterrupt
         if short:

@@ -415,6 +415,11 @@ class Analysis:
         was asked (a branch that stopped before its end speed) is not an answer; the runner
         saves it, marks its summary incomplete and stops the run with a ConvergenceError
         (exit 3) carrying the message.
+    partial : callable, optional
+        ``partial(result) -> str | None``: why a result that answers what was asked has holes
+        (a sweep with points that failed, kept as rows with a reason); the runner saves it,
+        records the message in its summary (``"partial"``), counts it as completed, goes on
+        with the next analysis and ends the run in the state "partial" (exit 4).
     figure_kw : callable, optional
         ``figure_kw(context) -> dict``: keywords for the result's ``plot``/``save`` taken from
         earlier results of the run (the periodic orbit draws the transient over itself), the
@@ -441,6 +446,7 @@ class Analysis:
     echo: Callable[[Any, dict[str, Any]], list[str]] = lambda result, summary: []
     interrupted: Callable[[Any], bool] | None = None
     incomplete: Callable[[Any, Any], str | None] | None = None
+    partial: Callable[[Any], str | None] | None = None
     figure_kw: Callable[[Context], dict[str, Any]] | None = None
     cli_args: Callable[[argparse.ArgumentParser], None] | None = None
     cli_table: Callable[[argparse.Namespace], dict[str, Any]] | None = None

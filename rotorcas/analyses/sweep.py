@@ -1,4 +1,9 @@
-"""``[sweep]``: a grid of speeds x misalignments (``rc.sweep``) and its presentation."""
+"""``[sweep]``: a grid of speeds x misalignments (``rc.sweep``) and its presentation.
+
+A sweep with points that failed (rows with NaN and a reason) is saved and is "partial": its
+summary says how many points failed and why, and ``rotorcas`` exits 4 after the other
+analyses.  A sweep in which every point failed is a solver failure (exit 3), saved too.
+"""
 
 from __future__ import annotations
 
@@ -33,6 +38,8 @@ class SweepOptions(Options):
     harmonics: int = option(3, help="periodic: 1X..nX", ge=1, le=1000)
     executor: str = option("process", help="a local process pool or this process",
                            choices=("process", "serial"))
+    timeout: float | None = option(None, help="seconds a point may take before it fails "
+                                   "(default: no limit)", unit="s", gt=0)
 
 
 def run(ctx: Context, opts: SweepOptions) -> SweepTable:
@@ -51,7 +58,12 @@ class SweepPresenter(Presenter):
     headline = ("n_rows",)
 
     def summary(self, tab: SweepTable) -> dict[str, Any]:
-        return {"rows": tab.n_rows, "csv": "sweep.csv", "analysis": tab.analysis}
+        fails = tab.failures
+        out: dict[str, Any] = {"rows": tab.n_rows, "csv": "sweep.csv", "analysis": tab.analysis,
+                               "points": tab.n_points, "failed_points": len(fails)}
+        if fails:
+            out["failures"] = fails
+        return out
 
     def table(self, tab: SweepTable) -> dict[str, np.ndarray]:
         return dict(tab.columns)
@@ -72,8 +84,34 @@ register_presenter(SweepTable, SweepPresenter())
 
 
 def echo(tab: SweepTable, s: dict[str, Any]) -> list[str]:
-    return [f"sweep ({tab.analysis}): {tab.n_rows} rows -> sweep.csv"]
+    lines = [f"sweep ({tab.analysis}): {tab.n_rows} rows -> sweep.csv"]
+    for f in tab.failures[:5]:
+        lines.append(f"  failed at {f['speed_rad_s']:g} rad/s, {f['misalignment_m']:g} m: "
+                     f"{f['reason']}")
+    if len(tab.failures) > 5:
+        lines.append(f"  ... and {len(tab.failures) - 5} more (the reason column of sweep.csv)")
+    return lines
+
+
+def partial(tab: SweepTable) -> str | None:
+    """Some points failed: the others are an answer, the failed ones rows with a reason."""
+    n = len(tab.failures)
+    if not n or n == tab.n_points:
+        return None
+    return (f"{n} of {tab.n_points} sweep points failed; their rows in sweep.csv hold NaN "
+            "and the reason")
+
+
+def incomplete(tab: SweepTable, opts: SweepOptions) -> str | None:
+    """No point converged: nothing of the sweep is an answer."""
+    fails = tab.failures
+    if not fails or len(fails) < tab.n_points:
+        return None
+    return (f"every one of the {tab.n_points} sweep points failed (the reasons are in "
+            f"sweep.csv); the first, at {fails[0]['speed_rad_s']:g} rad/s and "
+            f"{fails[0]['misalignment_m']:g} m: {fails[0]['reason']}")
 
 
 ANALYSIS = Analysis("sweep", SweepOptions, sweep, run,
-                    help="grid of speeds x misalignments on a process pool", echo=echo)
+                    help="grid of speeds x misalignments on a process pool", echo=echo,
+                    partial=partial, incomplete=incomplete)
