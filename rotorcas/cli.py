@@ -7,14 +7,20 @@
     rotorcas check PROBLEM.toml              validate the rotor and every analysis table
 
 Exit status: 0 success; 1 an internal error (a bug: the traceback is printed, please report
-it); 2 bad input (the message names the file, the table and the key); 3 a solver failed;
-130 interrupted (Ctrl-C).  Messages go to stderr; ``-v`` logs progress (``-vv`` debug).
+it); 2 bad input (the message names the file, the table and the key; also a problem file
+without any analysis table given to ``run``); 3 a solver failed; 4 partial results (every
+analysis ran, but a sweep has points that failed: NaN rows with a reason in sweep.csv);
+130 interrupted (Ctrl-C); 141 the standard output was closed (``rotorcas run ... | head -1``):
+the command stops quietly, as Unix tools do, after recording the analysis that finished.
+Messages go to stderr; ``-v`` logs progress (``-vv`` debug).
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
+import signal
 import sys
 import traceback
 from pathlib import Path
@@ -28,6 +34,22 @@ log = logging.getLogger("rotorcas")
 
 #: longest file name accepted for the output folder's last component
 MAX_NAME = 200
+
+#: the exit statuses (the module's docstring and ``rotorcas --help`` explain them)
+EXIT_OK, EXIT_BUG, EXIT_INPUT, EXIT_SOLVER, EXIT_PARTIAL = 0, 1, 2, 3, 4
+EXIT_INTERRUPTED = 128 + signal.SIGINT
+EXIT_PIPE = 128 + signal.SIGPIPE
+
+EXIT_HELP = """exit status:
+  0    success
+  1    internal error (a bug: the traceback is printed, please report it)
+  2    bad input (the message names the file, the table and the key; a problem file
+       without analysis tables given to 'run')
+  3    a solver failed
+  4    partial results: every analysis ran, but a sweep has points that failed (NaN rows
+       with a reason in sweep.csv; summary.json's run state is "partial")
+  130  interrupted (Ctrl-C)
+  141  standard output closed (e.g. '| head -1'): stopped quietly, as Unix tools do"""
 
 
 def _version() -> str:
@@ -43,7 +65,8 @@ def _version() -> str:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="rotorcas", description="Misaligned rotors on oil-film "
-                                "bearings (Sarkar et al. 2010) with CasADi.")
+                                "bearings (Sarkar et al. 2010) with CasADi.", epilog=EXIT_HELP,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"rotorcas {_version()}")
     p.add_argument("-v", "--verbose", action="count", default=0,
                    help="log what is done (-vv: debug)")
@@ -104,6 +127,31 @@ def _setup_logging(verbose: int) -> None:
         logging.getLogger("rotorcas").setLevel(logging.DEBUG if verbose > 1 else logging.INFO)
 
 
+class _StdoutClosed(BrokenPipeError):
+    """The standard output went away while the command wrote to it."""
+
+
+def _say(line: str) -> None:
+    """Print a line at once (a pipe's reader sees it as the run goes; a reader that has gone
+    away is noticed here, not in the interpreter's last flush)."""
+    try:
+        print(line, flush=True)
+    except BrokenPipeError as exc:
+        raise _StdoutClosed(*exc.args) from None
+
+
+def _stdout_closed() -> int:
+    """Stop quietly, as a Unix tool killed by SIGPIPE would (its status, 128 + 13); stdout
+    goes to /dev/null so that the interpreter's last flush does not complain."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # no real stdout (a test's capture)
+        pass
+    return EXIT_PIPE
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     parser = _parser()
@@ -120,9 +168,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "check":
             for name in problem.analyses:
                 problem.options(name)
-            print(f"{args.problem}: valid ({problem.rotor.model.n_nodes} nodes, analyses: "
-                  f"{', '.join(problem.analyses) or 'none'})")
-            return 0
+            _say(f"{args.problem}: valid ({problem.rotor.model.n_nodes} nodes, analyses: "
+                 f"{', '.join(problem.analyses) or 'none'})")
+            return EXIT_OK
         from .runner import run_problem
 
         analyses = None if args.command == "run" else [args.command]
@@ -131,32 +179,40 @@ def main(argv: list[str] | None = None) -> int:
             overrides[args.command] = ANALYSES[args.command].flag_values(args)
         out = _output_folder(args.out, problem.name)
         log.info("output folder %s", out)
-        run_problem(problem, out, analyses, overrides, quiet=args.quiet,
-                    echo=(lambda _: None) if args.quiet else print)
+        summary = run_problem(problem, out, analyses, overrides, quiet=args.quiet,
+                              echo=(lambda _: None) if args.quiet else _say)
         if not args.quiet:
-            print(f"results in {out}/ (summary.json, arrays, figures)")
-        return 0
+            _say(f"results in {out}/ (summary.json, arrays, figures)")
+        run = summary.get("run", {})
+        if run.get("state") == "partial":
+            parts = "; ".join(f"{name}: {summary[name].get('partial', '')}"
+                              for name in run.get("partial", []))
+            print(f"rotorcas: partial results: {parts}", file=sys.stderr)
+            return EXIT_PARTIAL
+        return EXIT_OK
+    except _StdoutClosed:
+        return _stdout_closed()
     except FilmOverloadError as exc:  # a ModelError too: the solve found no answer (exit 3)
         print(f"rotorcas: solver failure: {exc}", file=sys.stderr)
-        return 3
+        return EXIT_SOLVER
     except ModelError as exc:
         print(f"rotorcas: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_INPUT
     except ConvergenceError as exc:
         print(f"rotorcas: solver failure: {exc}", file=sys.stderr)
-        return 3
+        return EXIT_SOLVER
     except KeyboardInterrupt:
         print("rotorcas: interrupted; summary.json holds the analyses that finished",
               file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except OSError as exc:  # the output folder or a file in it cannot be written
         print(f"rotorcas: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_INPUT
     except Exception:  # a bug, not bad input: say so, with the traceback
         print("rotorcas: internal error (please report it with the problem file):",
               file=sys.stderr)
         traceback.print_exc()
-        return 1
+        return EXIT_BUG
 
 
 if __name__ == "__main__":  # pragma: no cover
