@@ -80,7 +80,7 @@ POINT_ERRORS: tuple[type[BaseException], ...] = (RotorcasError, np.linalg.LinAlg
 #: seconds a block may take beyond ``n_points * timeout`` before it is given up (a worker's
 #: first block also compiles the rotor's functions)
 GRACE = 60.0
-#: how often (s) the parent looks at the clock while it waits with a timeout
+#: how often (s) the parent looks at the clock and for cancelled futures while it waits
 _POLL = 0.2
 
 _WORKER_CACHE: dict[str, Any] = {}
@@ -418,8 +418,10 @@ def _retry(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: fl
                 with _time_limit(timeout):
                     orb, s = _from_seed(fam, analysis, speed, b, seed, midpoint)
             except POINT_ERRORS as exc:
+                why = _reason(exc)
                 tried.append(f"from {frm}{' via the midpoint' if midpoint else ''}: "
-                             f"{_reason(exc)}")
+                             + ("the same error" if why == reason.split("; retried")[0]
+                                else why))
                 continue
             except Exception as exc:
                 exc.add_note(f"at the {_where(speed, label)}, retried from {frm}")
@@ -529,9 +531,12 @@ class _Runner:
             index = {f: k for k, f in enumerate(futures)}
             started: dict[Future[Any], float] = {}
             pending = set(futures)
-            poll = _POLL if self.timeout is not None else None
             while pending:
-                done, pending = wait(pending, timeout=poll, return_when=FIRST_COMPLETED)
+                # a future cancelled before an executor picked it up never counts as done
+                # for wait(): look for those at every poll
+                done, pending = wait(pending, timeout=_POLL, return_when=FIRST_COMPLETED)
+                done |= {f for f in pending if f.cancelled()}
+                pending -= done
                 for f in done:
                     out[index[f]] = self._settle(f, tasks[index[f]])
                 if self.timeout is not None:
@@ -708,9 +713,8 @@ def sweep(
                      tuple((float(xb), float(brg.clearance)) for _, xb, brg in model.bearings))
     bad = [p for line in grid for p in line if p.reason]
     if bad:
-        log.warning("sweep: %d of %d points failed (NaN rows, reason column); first: %s, %s",
-                    len(bad), len(speeds) * len(mis), _where(bad[0].speed, labels[bad[0].index]),
-                    bad[0].reason)
+        log.warning("sweep: %d of %d points failed (NaN rows with a reason: the table's "
+                    "failures)", len(bad), len(speeds) * len(mis))
     return tab
 
 
