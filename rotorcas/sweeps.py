@@ -540,7 +540,7 @@ class _Runner:
                 for f in done:
                     out[index[f]] = self._settle(f, tasks[index[f]])
                 if self.timeout is not None:
-                    self._deadlines(pending, started, index, tasks, out)
+                    self._deadlines(self.timeout, pending, started, index, tasks, out)
                 if progress is not None and done:
                     progress(len(futures) - len(pending), len(futures))
         except BaseException:
@@ -548,16 +548,16 @@ class _Runner:
             raise
         return out
 
-    def _deadlines(self, pending: set[Future[Any]], started: dict[Future[Any], float],
-                   index: dict[Future[Any], int], tasks: list[_Task], out: list[Any]) -> None:
+    def _deadlines(self, timeout: float, pending: set[Future[Any]],
+                   started: dict[Future[Any], float], index: dict[Future[Any], int],
+                   tasks: list[_Task], out: list[Any]) -> None:
         """Give up the tasks that have run past their deadline."""
-        assert self.timeout is not None
         now = time.monotonic()
         for f in list(pending):
             if f.running():
                 started.setdefault(f, now)
             t = tasks[index[f]]
-            limit = t.n_points * self.timeout + GRACE
+            limit = t.n_points * timeout + GRACE
             if f in started and now - started[f] > limit:
                 f.cancel()
                 pending.discard(f)
@@ -567,7 +567,7 @@ class _Runner:
                 log.warning("sweep: %s gave no answer within %g s; %s", t.what, limit, fate)
                 out[index[f]] = t.fallback(
                     f"TimeoutError: {t.what} gave no answer within {limit:g} s of starting "
-                    f"(timeout={self.timeout:g} s per point, {t.n_points} points, plus "
+                    f"(timeout={timeout:g} s per point, {t.n_points} points, plus "
                     f"{GRACE:g} s); {fate}")
 
     def close(self) -> None:
