@@ -322,8 +322,18 @@ def periodic_orbit(
                 # below H_max a Newton that is sure to need more harmonics stops early
                 early = EARLY_GROWTH and harmonics is None and H < H_max
                 grow = harmonic_tol if early else None
-                Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow,
-                                                   reuse=ops, report=out)
+                try:
+                    Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow,
+                                                       reuse=ops, report=out)
+                except ConvergenceError as err:
+                    # too few harmonics can have no orbit where the rotor has one (a sharp
+                    # orbit whose 2X is a quarter of its 1X): double them, from the start
+                    if harmonics is not None or H >= H_max:
+                        raise
+                    out.notes.append(f"no orbit with {H} harmonics ({err.status})")
+                    out.path = "direct"
+                    H, U0 = min(H_max, 2 * H), None
+                    continue
             coef = _journal_coefficients(U)
             tail = harmonic_tail(harmonic_amplitudes(U))
             if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= H_max):

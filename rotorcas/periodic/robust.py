@@ -243,7 +243,7 @@ def _absence(ops: FourierOperators, U: np.ndarray, lam: float, eps: np.ndarray,
     if limit is not None and eps.size:
         j = int(np.argmax(eps))
         ecc = f" (largest eccentricity ratio reached: {eps[j]:.4f} at bearing {j})"
-        if eps[j] >= WALL:
+        if eps[j] >= WALL and lam >= 0.0:
             return ConvergenceError(
                 f"no periodic orbit inside the bore {where}: following the orbit from the "
                 f"static equilibrium, bearing {j}'s journal reaches its wall (eccentricity "
