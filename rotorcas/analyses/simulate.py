@@ -9,6 +9,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..dynamics import METHODS, NONLINEARITIES, Simulation, simulate
+from ..dynamics.newmark import NEWTON_CAP
 from ..errors import ModelError
 from ..results import Presenter, register_presenter
 from ._base import MAX_STEPS, SPEED, Analysis, Context, OptionError, Options, option
@@ -33,8 +34,9 @@ class SimulateOptions(Options):
     rtol: float = option(1e-8, help="cvodes/idas relative tolerance", ge=1e-15, lt=1)
     atol: float = option(1e-13, help="cvodes/idas absolute tolerance", unit="m, m/s",
                          ge=1e-30)
-    newton_iterations: int = option(4, help="Newton iterations per Newmark step", ge=1,
-                                    le=1000)
+    newton_iterations: int = option(NEWTON_CAP, help="cap on the Newton iterations of a "
+                                    "Newmark step (each runs 4; a step that needs more is "
+                                    "redone with up to this many)", ge=1, le=1000)
     revolutions: int = option(10, help="revolutions of the harmonics and the steady check",
                               ge=1, le=1_000_000)
     steady_tol: float = option(5e-3, help="steady-state criterion (relative change)",

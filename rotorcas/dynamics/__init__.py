@@ -17,7 +17,7 @@ from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .banded import BandedLU
 from .integrators import rk4_constants, rk4_stability_limit, rk4_step, sundials
-from .newmark import newmark_banded, newmark_operators, newmark_step, use_banded
+from .newmark import NEWTON_CAP, newmark_banded, newmark_compiled, use_banded
 from .simulation import Simulation
 from .stepping import Progress, run_chunks
 from .system import NONLINEARITIES, DynamicSystem, dynamic_system
@@ -100,7 +100,7 @@ def simulate(
     modes: int | None = None,
     rtol: float = 1e-8,
     atol: float = 1e-13,
-    newton_iterations: int = 4,
+    newton_iterations: int = NEWTON_CAP,
     revolutions: int = 10,
     steady_tol: float = 5e-3,
     progress: Progress | None = None,
@@ -132,7 +132,11 @@ def simulate(
     rtol, atol : float
         cvodes/idas tolerances (atol in m and m/s).
     newton_iterations : int
-        Newton iterations per Newmark step (their convergence is checked).
+        Newmark: the cap on Newton iterations per step.  Every step runs 4 (compiled); a
+        step whose last correction exceeds what it can reach (the larger of 1e-9 of the
+        largest journal displacement, a thousandth of the step's truncation error estimate
+        and a few ulps of the clearance; see :class:`rotorcas.dynamics.newmark.NewtonTest`)
+        is redone with 8, 16, ... up to this cap; ConvergenceError if it still fails.
     revolutions : int
         Window (whole revolutions) of the harmonics and of the steady-state check.
     steady_tol : float
@@ -176,7 +180,7 @@ def integrate(
     x0: Any = "equilibrium",
     rtol: float = 1e-8,
     atol: float = 1e-13,
-    newton_iterations: int = 4,
+    newton_iterations: int = NEWTON_CAP,
     revolutions: int = 10,
     steady_tol: float = 5e-3,
     progress: Progress | None = None,
@@ -191,6 +195,8 @@ def integrate(
         raise ModelError(f"newton_iterations must be a positive integer, got "
                          f"{fmt(newton_iterations)}: Newmark needs at least one Newton iteration "
                          "per step")
+    if method == "newmark":
+        newton_iterations = int(newton_iterations)
     if method in ("cvodes", "idas"):
         positive("rtol", rtol)
         positive("atol", atol)
@@ -207,35 +213,24 @@ def integrate(
         if system.E.size:
             u, v = system.E @ q0, system.E @ v0
             f0 = f0 + system.E.T @ system.f_nl(u, v, system.p).full().ravel()
+        x_start = np.concatenate([q0, v0, np.zeros(n)])
         if use_banded(system):
             P, Mv, _, _ = system.sparse
-            a0 = BandedLU(P, Mv).solve(f0 - system.D @ v0 - system.K @ q0)
-            X, corr, completed = newmark_banded(system, dt, newton_iterations,
-                                                np.concatenate([q0, v0, a0]), t, chunk,
-                                                progress)
+            x_start[2 * n :] = BandedLU(P, Mv).solve(f0 - system.D @ v0 - system.K @ q0)
+            run = newmark_banded(system, dt, newton_iterations, x_start, t, chunk, progress)
             stats["newmark"] = "banded"
         else:
-            a0 = np.linalg.solve(system.M, f0 - system.D @ v0 - system.K @ q0)
-            X, diags, completed = run_chunks(newmark_step(system, newton_iterations),
-                                             np.concatenate([q0, v0, a0]), t,
-                                             newmark_operators(system, dt), chunk, progress)
-            corr = diags[0]
+            x_start[2 * n :] = np.linalg.solve(system.M, f0 - system.D @ v0 - system.K @ q0)
+            run = newmark_compiled(system, dt, newton_iterations, x_start, t, chunk, progress)
             stats["newmark"] = "compiled"
+        X, completed = run.X, run.completed
         _check_finite(X, t, "newmark")
         q, qd = X[:, :n], X[:, n : 2 * n]
-        if system.E.size:
-            tol = 1e-9 * max(np.abs(q @ system.E.T).max(), 1e-300)
-            if np.any(corr[:, -1] > tol) or not np.all(np.isfinite(corr)):
-                bad = int(np.argmax((corr[:, -1] > tol) | ~np.isfinite(corr[:, -1])))
-                raise ConvergenceError(
-                    f"Newmark's Newton loop did not converge at t={t[bad + 1]:.6g} s within "
-                    f"{newton_iterations} iterations (last correction {corr[bad, -1]:.3g} m); "
-                    "raise newton_iterations or reduce dt",
-                    solver="newmark", status="newton not converged",
-                )
-            iterations = 1 + np.sum(corr[:, :-1] > tol, axis=1)
+        if system.E.size and run.iterations.size:
+            iterations = run.iterations
             stats["newton_iterations_mean"] = float(iterations.mean())
             stats["newton_iterations_max"] = int(iterations.max())
+            stats["newton_steps_redone"] = run.redone
     elif method == "rk4":
         consts = rk4_constants(system, dt)
         X, _, completed = run_chunks(rk4_step(system), np.concatenate([q0, v0]), t, consts,

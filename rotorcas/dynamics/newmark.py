@@ -10,9 +10,23 @@ so u+ = E q+ solves the 2 nb equations u - E r - W f(u, 2 (u - E q)/dt - E v) = 
 W = E S^-1 B.  The step (dense products with the factorised operators plus the small Newton
 loop) is one compiled CasADi function; the corrections of every Newton iteration are returned
 so the caller can check convergence and report how many iterations a step needed.
+
+Convergence.  Every step first runs :data:`NEWTON_BASE` iterations (compiled, in chunks);
+:class:`NewtonTest` then judges each step's last correction against what that step can
+reach: the larger of 1e-9 of the largest journal displacement so far, a thousandth of the
+step's own local truncation error estimate (average acceleration, Zienkiewicz & Xie 1991:
+(beta - 1/6) dt^2 |a+ - a| = dt^2/12 |E (a+ - a)|) and a few ulps of the clearance (the
+round-off floor of the journal state).  A step that fails is redone with more iterations,
+doubling up to the cap (``newton_iterations``), and the run continues from it in short
+chunks that grow back to the full chunk; a step that fails at the cap raises
+:class:`~rotorcas.errors.ConvergenceError`.  Converging steps cost what they did.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -20,11 +34,27 @@ import scipy.linalg as sla
 
 from .._cache import cached_for
 from .._compiled import fast
-from .stepping import Progress, chunked
+from ..errors import ConvergenceError
+from .stepping import Progress, bind_constants, outputs_or_interrupt
 from .system import DynamicSystem
 
-__all__ = ["journal_newton_function", "newmark_banded", "newmark_operators", "newmark_step",
+__all__ = ["NEWTON_BASE", "NEWTON_CAP", "NewmarkRun", "NewtonTest", "journal_newton_function",
+           "newmark_banded", "newmark_compiled", "newmark_operators", "newmark_step",
            "use_banded"]
+
+#: Newton iterations every step runs in the compiled chunks
+NEWTON_BASE = 4
+#: default cap on the Newton iterations of a step (``newton_iterations``)
+NEWTON_CAP = 16
+#: the iteration error accepted, as a fraction of the step's truncation error estimate
+TRUNCATION_FRACTION = 1e-3
+#: ... or relative to the largest journal displacement so far
+RELATIVE_TOL = 1e-9
+#: ... never below this many ulps of the largest clearance (round-off of the journal state)
+ULPS = 16
+#: steps of the chunk that follows a redone step (then doubling back to the full chunk), so
+#: that a cluster of hard steps does not waste whole chunks
+RESCUE_CHUNK = 16
 
 
 def journal_newton_function(system: DynamicSystem, n_newton: int) -> ca.Function:
@@ -122,15 +152,193 @@ def use_banded(system: DynamicSystem) -> bool:
     return 8 * (P.kl + P.ku) <= system.n
 
 
-def newmark_banded(system: DynamicSystem, dt: float, n_newton: int, x0: np.ndarray,
-                   t: np.ndarray, chunk: int, progress: Progress | None
-                   ) -> tuple[np.ndarray, np.ndarray, bool]:
+class NewtonTest:
+    """Whether each Newmark step's Newton loop converged, against what the step can reach.
+
+    A step passes when its last correction (inf-norm over the journal unknowns, m) is at most
+
+        max(1e-9 max|u|, 1e-3 dt^2/12 |E (a+ - a)|, 16 eps c)
+
+    where max|u| is the largest journal displacement up to this step, the middle term a
+    thousandth of the step's local truncation error estimate, and c the largest clearance
+    (the largest displacement so far for a system built without a rotor model).  An
+    unconverged step cannot pass by the error it puts in its own estimate: an iteration
+    error e moves a+ by 4 e/dt^2 and the estimate by e/3 only.
+    """
+
+    def __init__(self, system: DynamicSystem, dt: float) -> None:
+        self.E, self.n, self.dt = system.E, system.n, float(dt)
+        journals = system.journals
+        scale = float(journals[1].max()) if journals is not None and journals[1].size else 0.0
+        self.floor = ULPS * np.finfo(float).eps * scale
+        self.umax = 0.0
+
+    def tolerance(self, x_prev: np.ndarray, X: np.ndarray) -> np.ndarray:
+        """The tolerance (m,) of the steps X (m, 3n) that follow the state ``x_prev``."""
+        n, E = self.n, self.E
+        u = np.abs(X[:, :n] @ E.T).max(axis=1)
+        umax = np.maximum(np.maximum.accumulate(u), self.umax)
+        a = X[:, 2 * n :] @ E.T
+        da = np.diff(np.vstack([x_prev[2 * n :] @ E.T, a]), axis=0)
+        tau = self.dt**2 / 12.0 * np.abs(da).max(axis=1)
+        tol = np.maximum(np.maximum(RELATIVE_TOL * umax, TRUNCATION_FRACTION * tau),
+                         np.maximum(self.floor, ULPS * np.finfo(float).eps * umax))
+        return np.asarray(tol)
+
+    def accept(self, X: np.ndarray) -> None:
+        """Record accepted steps (the running largest displacement)."""
+        if X.size and self.E.size:
+            self.umax = max(self.umax, float(np.abs(X[:, : self.n] @ self.E.T).max()))
+
+
+@dataclass(frozen=True)
+class NewmarkRun:
+    """What a Newmark run returns.
+
+    Attributes
+    ----------
+    X : ndarray (steps done + 1, 3n)
+        (q, v, a) from the initial state; its last row is non-finite if the run stopped at a
+        non-finite state.
+    iterations : ndarray (steps done,) of int
+        The iteration whose correction first passed :class:`NewtonTest` at each step.
+    redone : int
+        Steps redone with more than :data:`NEWTON_BASE` iterations.
+    completed : bool
+        False if stopped early (progress callback, Ctrl-C or a non-finite state).
+    """
+
+    X: np.ndarray
+    iterations: np.ndarray
+    redone: int
+    completed: bool
+
+
+#: ``block(pos, m, k) -> (X (m, 3n), corrections (m, k))``: m steps with k Newton
+#: iterations each from the state at ``pos``
+Block = Callable[[int, int, int], tuple[np.ndarray, np.ndarray]]
+
+
+def _first_passing(corr: np.ndarray, tol: float) -> int:
+    return int(np.argmax(corr <= tol)) + 1
+
+
+def _levels(cap: int) -> list[int]:
+    """Iterations per step tried in turn: NEWTON_BASE, then doubling up to the cap."""
+    out = [min(NEWTON_BASE, cap)]
+    while out[-1] < cap:
+        out.append(min(2 * out[-1], cap))
+    return out
+
+
+def _drive(system: DynamicSystem, dt: float, cap: int, X: np.ndarray, t: np.ndarray,
+           chunk: int, progress: Progress | None, block: Block) -> NewmarkRun:
+    """Advance ``X`` (preallocated, X[0] set) in chunks of ``block`` steps, check every step
+    and redo the failing ones with more iterations.
+
+    The chunks run at the base level of iterations; after a redone step they run at the
+    level that step needed (a hard stretch of the transient then costs a few more
+    iterations per step, not a redo per step) until a whole chunk needs no more than the
+    base again.
+    """
+    n_steps = t.size - 1
+    iterations = np.zeros(n_steps, dtype=int)
+    test = NewtonTest(system, dt)
+    journals = system.E.shape[0] > 0
+    levels = _levels(cap)
+    level, pos, size, redone = 0, 0, chunk, 0
+    try:
+        while pos < n_steps:
+            m = min(size, n_steps - pos)
+            Xm, Cm = block(pos, m, levels[level])
+            j = m
+            if journals:
+                tol = test.tolerance(X[pos], Xm)
+                ok = (Cm[:, -1] <= tol) & np.all(np.isfinite(Xm), axis=1)
+                j = m if ok.all() else int(np.argmin(ok))
+                iterations[pos : pos + j] = [_first_passing(c, tl)
+                                             for c, tl in zip(Cm[:j], tol[:j], strict=True)]
+            else:
+                iterations[pos : pos + m] = 1
+            X[pos + 1 : pos + 1 + j] = Xm[:j]
+            test.accept(Xm[:j])
+            pos += j
+            if j < m:
+                x, need, level = _redo(test, levels, level, block, X[pos], pos, t,
+                                       Xm[j], Cm[j])
+                X[pos + 1] = x
+                if need is None:  # a non-finite state: the caller reports it
+                    return NewmarkRun(X[: pos + 2], iterations[: pos + 1], redone, False)
+                iterations[pos] = need
+                test.accept(x[None])
+                pos += 1
+                redone += 1
+                size = RESCUE_CHUNK
+            else:
+                if j and iterations[pos - j : pos].max() <= levels[0]:
+                    level = 0
+                size = min(2 * size, chunk)
+            if progress is not None and progress(pos, n_steps) is False:
+                break
+    except KeyboardInterrupt:
+        pass
+    return NewmarkRun(X[: pos + 1], iterations[:pos], redone, pos == n_steps)
+
+
+def _redo(test: NewtonTest, levels: list[int], level: int, block: Block, x_prev: np.ndarray,
+          pos: int, t: np.ndarray, x: np.ndarray, corr: np.ndarray
+          ) -> tuple[np.ndarray, int | None, int]:
+    """The step from ``pos`` (that gave ``x`` with corrections ``corr`` at ``levels[level]``
+    iterations) redone with more: (state, iterations needed, level used), or (a non-finite
+    state, None, level); ConvergenceError if it still fails the test at the cap."""
+    tol = np.nan
+    for k in range(level, len(levels)):
+        if k > level:
+            X1, C1 = block(pos, 1, levels[k])
+            x, corr = X1[0], C1[0]
+        if not np.all(np.isfinite(x)):
+            return x, None, k
+        tol = float(test.tolerance(x_prev, x[None])[0])
+        if corr[-1] <= tol:
+            return x, _first_passing(corr, tol), k
+    raise ConvergenceError(
+        f"Newmark's Newton loop did not converge at t={t[pos + 1]:.6g} s within "
+        f"{levels[-1]} iterations (last correction {corr[-1]:.3g} m against a tolerance of "
+        f"{tol:.3g} m); raise newton_iterations (the cap, now {levels[-1]}) or reduce dt",
+        solver="newmark", status="newton not converged",
+    )
+
+
+def newmark_compiled(system: DynamicSystem, dt: float, cap: int, x0: np.ndarray,
+                     t: np.ndarray, chunk: int, progress: Progress | None) -> NewmarkRun:
+    """Newmark steps as compiled CasADi chunks (``mapaccum`` of :func:`newmark_step` with
+    :data:`NEWTON_BASE` iterations, the operators bound as constants); a step that fails
+    :class:`NewtonTest` is redone alone with more iterations, up to ``cap``."""
+    consts = newmark_operators(system, dt)
+    steps: dict[int, ca.Function] = {}
+    runners: dict[tuple[int, int], ca.Function] = {}
+    X = np.empty((t.size, 3 * system.n))
+    X[0] = x0
+
+    def block(pos: int, m: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+        if (k, m) not in runners:
+            if k not in steps:
+                steps[k] = bind_constants(newmark_step(system, k), consts)
+            runners[k, m] = steps[k].mapaccum("run", m)
+        out = outputs_or_interrupt(
+            runners[k, m].call([X[pos], t[pos + 1 : pos + 1 + m].reshape(1, -1)]))
+        return out[0].full().T, out[1].full().T
+
+    return _drive(system, dt, cap, X, t, chunk, progress, block)
+
+
+def newmark_banded(system: DynamicSystem, dt: float, cap: int, x0: np.ndarray,
+                   t: np.ndarray, chunk: int, progress: Progress | None) -> NewmarkRun:
     """The same average-acceleration steps as :func:`newmark_step`, with the effective
     stiffness S = 4 M/dt^2 + 2 D/dt + K factorised once as a banded LU and the linear rotor
     advanced by sparse products and one banded solve per step (O(n)); the Newton loop on
-    the journal unknowns is the same compiled function.
-
-    Returns ``(X, corrections, completed)``: X (steps done + 1, 3n) holds (q, v, a).
+    the journal unknowns is the same compiled function, checked and redone as in
+    :func:`newmark_compiled`.
     """
     n, nb2 = system.n, system.E.shape[0]
     P, Mv, Dv, _ = system.sparse
@@ -140,34 +348,33 @@ def newmark_banded(system: DynamicSystem, dt: float, n_newton: int, x0: np.ndarr
     SB = lu.solve(E.T.copy()) if nb2 else np.zeros((n, 0))
     W = E @ SB
     fc, fs = system.unbalance.real, -system.unbalance.imag
-    newton = fast(journal_newton_function(system, n_newton))
-    n_steps = t.size - 1
-    X = np.empty((n_steps + 1, 3 * n))
+    newtons: dict[int, Any] = {}
+    X = np.empty((t.size, 3 * n))
     X[0] = x0
-    corr = np.zeros((n_steps, max(n_newton, 1)))
     w, p = system.speed, system.p
 
-    def advance(done: int, m: int) -> None:
-        q, v, a = X[done, :n], X[done, n : 2 * n], X[done, 2 * n :]
-        for i in range(done, done + m):
-            tn = t[i + 1]
+    def block(pos: int, m: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+        if nb2 and k not in newtons:
+            newtons[k] = fast(journal_newton_function(system, k))
+        Xm, Cm = np.empty((m, 3 * n)), np.zeros((m, k))
+        x = X[pos]
+        for i in range(m):
+            q, v, a = x[:n], x[n : 2 * n], x[2 * n :]
+            tn = t[pos + i + 1]
             rhs = (Ms @ (4.0 / dt**2 * q + 4.0 / dt * v + a) + Ds @ (2.0 / dt * q + v)
                    + fc * np.cos(w * tn) + fs * np.sin(w * tn))
             qn = lu.solve(rhs)
             if nb2:
                 # through buffers: the generic call's conversions cost more than the step (a
-                # Ctrl-C raises KeyboardInterrupt when the call returns; chunked() keeps the
-                # chunks done)
-                fj, cj = newton(E @ qn, E @ q, E @ v, W, p, dt)
+                # Ctrl-C raises KeyboardInterrupt when the call returns; the driver keeps
+                # the chunks done)
+                fj, c = newtons[k](E @ qn, E @ q, E @ v, W, p, dt)
                 qn = qn + SB @ fj.ravel()
-                corr[i] = cj.ravel()
+                Cm[i] = c.ravel()
             vn = 2.0 / dt * (qn - q) - v
             an = 4.0 / dt**2 * (qn - q - dt * v) - a
-            X[i + 1, :n], X[i + 1, n : 2 * n], X[i + 1, 2 * n :] = qn, vn, an
-            q, v, a = qn, vn, an
-        state["done"] = done + m
+            x = Xm[i]
+            x[:n], x[n : 2 * n], x[2 * n :] = qn, vn, an
+        return Xm, Cm
 
-    state = {"done": 0}
-    completed = chunked(n_steps, chunk, progress, advance)
-    k = state["done"]
-    return X[: k + 1], corr[:k], completed
+    return _drive(system, dt, cap, X, t, chunk, progress, block)

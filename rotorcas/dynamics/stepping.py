@@ -15,7 +15,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-__all__ = ["Progress", "chunked", "outputs_or_interrupt", "run_chunks"]
+__all__ = ["Progress", "bind_constants", "chunked", "outputs_or_interrupt", "run_chunks"]
 
 Progress = Callable[[int, int], Any]
 
@@ -48,6 +48,15 @@ def chunked(n_steps: int, chunk: int, progress: Progress | None,
     return True
 
 
+def bind_constants(step: ca.Function, constants: Sequence[Any]) -> ca.Function:
+    """``bound_step(x, t)``: ``step`` with its constant inputs (after x and t) bound into
+    the graph, so that a mapaccum of it does not copy every constant once per step."""
+    xsym, tsym = ca.MX.sym("x", step.size1_in(0)), ca.MX.sym("t")
+    called = step(xsym, tsym, *[ca.DM(c) for c in constants])
+    bound: list[ca.MX] = list(called) if isinstance(called, tuple | list) else [called]
+    return ca.Function("bound_step", [xsym, tsym], bound)
+
+
 def run_chunks(
     step: ca.Function,
     x0: np.ndarray,
@@ -62,12 +71,7 @@ def run_chunks(
     arrays (n_done - 1, k) of the step's extra outputs.
     """
     n_steps = t.size - 1
-    # Bind the constant operators into the graph: mapaccum would otherwise copy every
-    # constant input once per step.
-    xsym, tsym = ca.MX.sym("x", step.size1_in(0)), ca.MX.sym("t")
-    called = step(xsym, tsym, *[ca.DM(c) for c in constants])
-    bound: list[ca.MX] = list(called) if isinstance(called, tuple | list) else [called]
-    step = ca.Function("bound_step", [xsym, tsym], bound)
+    step = bind_constants(step, constants)
     xs = [np.asarray(x0, dtype=float).reshape(1, -1)]
     diags: list[list[np.ndarray]] = [[] for _ in range(step.n_out() - 1)]
     runners: dict[int, ca.Function] = {}

@@ -145,6 +145,24 @@ class DynamicSystem:
         return self.T[4 * node : 4 * node + 2], self.D0[4 * node : 4 * node + 2]
 
     @functools.cached_property
+    def journals(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(x, clearance)`` of every oil-film bearing (axial order, m), or None for a
+        system built without a rotor model."""
+        if self.model is None:
+            return None
+        rec = [(float(x), float(brg.clearance)) for _, x, brg in self.model.bearings]
+        return (np.array([r[0] for r in rec]), np.array([r[1] for r in rec]))
+
+    def eccentricity(self, q: np.ndarray) -> np.ndarray | None:
+        """Eccentricity ratio |static position + E q| / clearance of every journal, (n_t, nb)
+        for states q (n_t, n); None without a rotor model."""
+        if self.journals is None or self.E.size == 0:
+            return None
+        u = np.atleast_2d(q) @ self.E.T + JournalParameters.positions(self.p)
+        r = np.hypot(u[:, 0::2], u[:, 1::2])
+        return np.asarray(r / self.journals[1])
+
+    @functools.cached_property
     def sparse(self) -> tuple[Pattern, np.ndarray, np.ndarray, np.ndarray]:
         """``(pattern, M, D, K)``: the values of M, D and K on their common sparsity pattern,
         banded for a finite element model in reduced coordinates, so that a dynamic
