@@ -138,10 +138,28 @@ class DynamicSystem:
     reduction_error: float = 0.0
 
     def station_rows(self, x: float) -> tuple[np.ndarray, np.ndarray]:
-        """(rows of T, static (y, z)) of the Y and Z DOFs at station ``x``."""
+        """(rows of T, static (y, z)) of the Y and Z DOFs at station ``x``.
+
+        Raises
+        ------
+        ModelError
+            If ``x`` is not a finite number inside the rotor's span, or no shaft node is
+            there (the message names the nearest nodes).
+        """
         if self.model is None or self.D0 is None:
             raise ModelError("this system was built without a rotor model: no stations")
-        node = self.model.node(x)
+        xs = np.asarray(self.model.x, dtype=float)
+        lo, hi = float(xs.min()), float(xs.max())
+        try:
+            xv = float(x)
+        except (TypeError, ValueError):
+            raise ModelError(f"station x={x!r} is not a number: give it in m inside the "
+                             f"rotor's span [{lo:g}, {hi:g}] m") from None
+        # NaN compares false with every node, so the nearest-node lookup would take node 0
+        if not np.isfinite(xv) or not lo - 1e-9 <= xv <= hi + 1e-9:
+            raise ModelError(f"station x={xv:g} m is outside the rotor's span "
+                             f"[{lo:g}, {hi:g}] m")
+        node = self.model.node(xv)
         return self.T[4 * node : 4 * node + 2], self.D0[4 * node : 4 * node + 2]
 
     @functools.cached_property
