@@ -7,6 +7,7 @@ and a Newton loop per step (the paper's scheme), CasADi's cvodes or idas, or a f
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 import numpy as np
@@ -17,12 +18,16 @@ from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .banded import BandedLU
 from .integrators import rk4_constants, rk4_stability_limit, rk4_step, sundials
+from .journal import JournalParameters
 from .newmark import NEWTON_CAP, newmark_banded, newmark_compiled, use_banded
 from .simulation import Simulation
 from .stepping import Progress, run_chunks
 from .system import NONLINEARITIES, DynamicSystem, dynamic_system
 
+_log = logging.getLogger(__name__)
+
 __all__ = [
+    "LINEAR_START_FRACTION",
     "METHODS",
     "NONLINEARITIES",
     "DynamicSystem",
@@ -36,30 +41,71 @@ __all__ = [
 METHODS = ("newmark", "cvodes", "idas", "rk4")
 
 
-def _initial_state(system: DynamicSystem, x0: Any) -> tuple[np.ndarray, np.ndarray]:
+#: a linear start whose orbit leaves a bore is scaled to this fraction of the clearance
+#: that the static position leaves
+LINEAR_START_FRACTION = 0.9
+
+
+def _linear_start(system: DynamicSystem) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+    """The linear steady-state orbit at t = 0, scaled into the bores if it leaves one."""
+    X = system.harmonic_response()
+    q0, v0 = X.real.copy(), (1j * system.speed * X).real.copy()
+    info: dict[str, Any] = {"x0": "linear"}
+    journals = system.journals
+    if journals is None or system.E.size == 0:
+        return q0, v0, info
+    xs, clearance = journals
+    U = (system.E @ X).reshape(-1, 2)                   # complex (y, z) amplitude per journal
+    u0 = JournalParameters.positions(system.p).reshape(-1, 2)
+    phase = np.exp(1j * np.linspace(0.0, 2 * np.pi, 361))
+    orbit = np.real(U[:, :, None] * phase)              # (nb, 2, phases)
+    eps = np.hypot(u0[:, :1] + orbit[:, 0], u0[:, 1:] + orbit[:, 1]).max(axis=1) / clearance
+    info["x0_eccentricity"] = float(eps.max())
+    if eps.max() < 1.0:
+        return q0, v0, info
+    room = clearance - np.hypot(u0[:, 0], u0[:, 1])
+    reach = np.hypot(orbit[:, 0], orbit[:, 1]).max(axis=1)
+    scale = float(np.min(LINEAR_START_FRACTION * room / np.maximum(reach, 1e-300)))
+    j = int(np.argmax(eps))
+    info.update(x0_scale=scale, x0_eccentricity_linear=float(eps[j]), x0=(
+        f"linear, scaled by {scale:.3g}: the linear unbalance orbit reaches eccentricity "
+        f"{eps[j]:.3g} at the bearing at x={xs[j]:g} m (outside the bore), so the start is "
+        f"that orbit scaled to {LINEAR_START_FRACTION:g} of the clearance the static "
+        "position leaves in every bore"))
+    _log.info("simulate: %s", info["x0"])
+    return scale * q0, scale * v0, info
+
+
+def _initial_state(system: DynamicSystem, x0: Any
+                   ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     n = system.n
     if hasattr(x0, "state") and hasattr(x0, "floquet_multipliers"):  # a PeriodicOrbit
-        x0 = x0.state(0.0)
+        return (*_initial_state(system, x0.state(0.0))[:2], {"x0": "periodic orbit"})
     if isinstance(x0, str):
         choice("x0", x0, ("equilibrium", "linear"))
         if x0 == "equilibrium":
-            return np.zeros(n), np.zeros(n)
-        X = system.harmonic_response()
-        return X.real.copy(), (1j * system.speed * X).real.copy()
+            return np.zeros(n), np.zeros(n), {"x0": "equilibrium"}
+        return _linear_start(system)
     arr = np.asarray(x0, dtype=float).reshape(-1)
     if arr.size != 2 * n or not np.all(np.isfinite(arr)):
         raise ModelError(f"x0 must be 'equilibrium', 'linear' or {2 * n} finite numbers (q, v)")
-    return arr[:n].copy(), arr[n:].copy()
+    return arr[:n].copy(), arr[n:].copy(), {"x0": "given"}
 
 
-def _check_finite(X: np.ndarray, t: np.ndarray, method: str) -> None:
+def _check_finite(X: np.ndarray, t: np.ndarray, method: str, system: DynamicSystem) -> None:
+    """ConvergenceError naming the time, the bearing and the eccentricity it had reached
+    when the states turn non-finite."""
     bad = ~np.all(np.isfinite(X), axis=1)
-    if np.any(bad):
-        k = int(np.argmax(bad))
-        raise ConvergenceError(
-            f"{method} produced non-finite states at t={t[k]:.6g} s (a journal reaching its "
-            "bore makes the film force singular); reduce the unbalance or dt",
-            solver=method, status="non-finite state")
+    if not np.any(bad):
+        return
+    k = int(np.argmax(bad))
+    last = max(k - 1, 0)
+    where = (f": at t={t[last]:.6g} s, the last finite state, "
+             f"{system.journal_report(X[last, : system.n])}")
+    raise ConvergenceError(
+        f"{method} produced a non-finite state at t={t[k]:.6g} s{where} (a journal reaching "
+        "its bore makes the film force singular); reduce the unbalance or dt",
+        solver=method, status="non-finite state")
 
 
 def _steady(sim_t: np.ndarray, system: DynamicSystem, q: np.ndarray, qd: np.ndarray,
@@ -123,7 +169,10 @@ def simulate(
         Bearing model (see :mod:`rotorcas.dynamics.system`).
     x0 : "equilibrium", "linear", PeriodicOrbit or array (2n,)
         Start at rest at the equilibrium (as the paper), on the linear steady-state orbit, on
-        a periodic orbit of the same system (at its t = 0), or at given reduced (q, v).
+        a periodic orbit of the same system (at its t = 0), or at given reduced (q, v).  A
+        linear orbit that leaves a bore (eccentricity >= 1 with the static position added)
+        is scaled so that it stays within 0.9 of the clearance the static position leaves
+        in every bore; ``sim.info["x0"]`` says so and by how much (``"x0_scale"``).
     equilibrium : StaticSolution, optional
         Reuse a static solution of the same speed.
     modes : int, optional
@@ -152,6 +201,13 @@ def simulate(
     Returns
     -------
     Simulation
+
+    Raises
+    ------
+    ConvergenceError
+        A Newmark step's Newton loop fails at the cap, or the state turns non-finite (the
+        message names the bearing, the time and the eccentricity its journal had reached),
+        or cvodes/idas fail.
 
     Examples
     --------
@@ -205,7 +261,7 @@ def integrate(
         raise ModelError(f"t_end={t_end:g} must be a whole number of steps dt={dt:g}")
     n = system.n
     t = dt * np.arange(n_steps + 1)
-    q0, v0 = _initial_state(system, x0)
+    q0, v0, info = _initial_state(system, x0)
     iterations = None
     stats: dict[str, Any] = {}
     if method == "newmark":
@@ -224,7 +280,7 @@ def integrate(
             run = newmark_compiled(system, dt, newton_iterations, x_start, t, chunk, progress)
             stats["newmark"] = "compiled"
         X, completed = run.X, run.completed
-        _check_finite(X, t, "newmark")
+        _check_finite(X, t, "newmark", system)
         q, qd = X[:, :n], X[:, n : 2 * n]
         if system.E.size and run.iterations.size:
             iterations = run.iterations
@@ -235,7 +291,7 @@ def integrate(
         consts = rk4_constants(system, dt)
         X, _, completed = run_chunks(rk4_step(system), np.concatenate([q0, v0]), t, consts,
                                      chunk, progress)
-        _check_finite(X, t, "rk4")
+        _check_finite(X, t, "rk4", system)
         q, qd = X[:, :n], X[:, n:]
     else:
         X, completed, stats = sundials(system, method, np.concatenate([q0, v0]), t, rtol, atol,
@@ -246,5 +302,5 @@ def integrate(
     return Simulation(
         t=tt, q=q, qdot=qd, system=system, method=method, completed=bool(completed),
         revolutions=revolutions, steady=bool(change <= steady_tol), steady_change=change,
-        newton_iterations=iterations, stats=stats,
+        newton_iterations=iterations, stats=stats, info=info,
     )

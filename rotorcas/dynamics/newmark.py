@@ -167,7 +167,7 @@ class NewtonTest:
     """
 
     def __init__(self, system: DynamicSystem, dt: float) -> None:
-        self.E, self.n, self.dt = system.E, system.n, float(dt)
+        self.system, self.E, self.n, self.dt = system, system.E, system.n, float(dt)
         journals = system.journals
         scale = float(journals[1].max()) if journals is not None and journals[1].size else 0.0
         self.floor = ULPS * np.finfo(float).eps * scale
@@ -301,10 +301,14 @@ def _redo(test: NewtonTest, levels: list[int], level: int, block: Block, x_prev:
         tol = float(test.tolerance(x_prev, x[None])[0])
         if corr[-1] <= tol:
             return x, _first_passing(corr, tol), k
+    system, n = test.system, test.n
+    last = system.eccentricity(x[:n])
+    then = "" if last is None else f", {last.max():.4g} at the last iterate"
     raise ConvergenceError(
         f"Newmark's Newton loop did not converge at t={t[pos + 1]:.6g} s within "
         f"{levels[-1]} iterations (last correction {corr[-1]:.3g} m against a tolerance of "
-        f"{tol:.3g} m); raise newton_iterations (the cap, now {levels[-1]}) or reduce dt",
+        f"{tol:.3g} m; at t={t[pos]:.6g} s {system.journal_report(x_prev[:n])}{then}); "
+        f"raise newton_iterations (the cap, now {levels[-1]}) or reduce dt",
         solver="newmark", status="newton not converged",
     )
 

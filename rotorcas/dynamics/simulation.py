@@ -44,6 +44,10 @@ class Simulation(Result):
         Newmark only: Newton iterations each step needed (corrections above tolerance + 1).
     stats : dict
         Solver statistics.
+    info : dict
+        How the run started: ``info["x0"]`` says which start (and, for a linear start whose
+        orbit leaves a bore, by how much it was scaled into the bores: ``x0_scale``; the
+        largest eccentricity of the linear orbit ``x0_eccentricity``).
     """
 
     t: np.ndarray
@@ -57,6 +61,7 @@ class Simulation(Result):
     steady_change: float
     newton_iterations: np.ndarray | None = None
     stats: dict[str, Any] = field(default_factory=dict)
+    info: dict[str, Any] = field(default_factory=dict)
 
     @property
     def speed(self) -> float:

@@ -180,6 +180,19 @@ class DynamicSystem:
         r = np.hypot(u[:, 0::2], u[:, 1::2])
         return np.asarray(r / self.journals[1])
 
+    def journal_report(self, q: np.ndarray) -> str:
+        """Where the journals are at the state q (n,), for an error message: the bearing
+        with the largest eccentricity and that eccentricity."""
+        ecc = self.eccentricity(q)
+        if ecc is not None and self.journals is not None:
+            j = int(np.argmax(ecc[0]))
+            out = (f"the journal of the bearing at x={self.journals[0][j]:g} m is at "
+                   f"eccentricity {ecc[0, j]:.4g} of its clearance")
+            return out + (" (outside the bore)" if ecc[0, j] >= 1.0 else "")
+        if self.E.size:
+            return f"the journals are {np.abs(self.E @ q).max():.3g} m from equilibrium"
+        return "there are no journals"
+
     @functools.cached_property
     def sparse(self) -> tuple[Pattern, np.ndarray, np.ndarray, np.ndarray]:
         """``(pattern, M, D, K)``: the values of M, D and K on their common sparsity pattern,
