@@ -72,18 +72,22 @@ def _stations(sim: Simulation) -> list[float]:
 
 
 class SimulationPresenter(Presenter):
-    """Harmonics 1X-3X at the journals and unbalances; the displacement history there."""
+    """Harmonics 1X-3X, the spectrum's peaks (subharmonic and non-synchronous ones with
+    their order of the spin speed) and the period (revolutions) at the journals and
+    unbalances; the displacement history there."""
 
     name = "simulate"
     headline = ("speed",)
     units: ClassVar[dict[str, str]] = {"speed": "rad/s", "steady_change": ""}
 
     def summary(self, sim: Simulation) -> dict[str, Any]:
+        start = {k: sim.info[k] for k in ("x0", "x0_scale") if k in sim.info}
         return {"speed_rad_s": sim.speed, "method": sim.method,
                 "nonlinearity": sim.system.nonlinearity, "steps": int(sim.t.size - 1),
                 "t_end_s": float(sim.t[-1]), "steady": sim.steady,
-                "steady_change": sim.steady_change, "completed": sim.completed,
-                "harmonics": self._harmonics(sim), **sim.stats}
+                "steady_change": sim.steady_change, "period_multiple": sim.period_multiple,
+                "window_revolutions": sim.window, "completed": sim.completed, **start,
+                "harmonics": self._harmonics(sim), "peaks": self._peaks(sim), **sim.stats}
 
     @staticmethod
     def _harmonics(sim: Simulation) -> list[dict[str, Any]]:
@@ -93,6 +97,23 @@ class SimulationPresenter(Presenter):
             if sim.completed:
                 raise
             return []  # stopped (Ctrl-C) before one window of revolutions
+
+    @staticmethod
+    def _peaks(sim: Simulation) -> list[dict[str, Any]]:
+        """The spectral peaks at each station (largest first, zero-to-peak)."""
+        rows = []
+        try:
+            for x in _stations(sim):
+                p = sim.peaks(x)
+                rows.append({"x_m": x, "order": p.order.tolist(),
+                             "frequency_rad_s": p.frequency.tolist(),
+                             "amplitude_y_m": p.amplitude[:, 0].tolist(),
+                             "amplitude_z_m": p.amplitude[:, 1].tolist()})
+        except ModelError:
+            if sim.completed:
+                raise
+            return []
+        return rows
 
     def table(self, sim: Simulation) -> dict[str, np.ndarray]:
         out = {"t_s": sim.t}
@@ -126,12 +147,25 @@ class SimulationPresenter(Presenter):
 register_presenter(Simulation, SimulationPresenter())
 
 
+def _peak_lines(rows: list[dict[str, Any]], n: int = 4) -> list[str]:
+    """The largest peaks at each station: order of the spin speed, Y / Z zero-to-peak."""
+    return [f"  x={r['x_m']:g} m  peaks (Y/Z 0-pk): " + ", ".join(
+        f"{o:.4g}X {1e6 * ay:.4g}/{1e6 * az:.4g} um"
+        for o, ay, az in list(zip(r["order"], r["amplitude_y_m"], r["amplitude_z_m"],
+                                  strict=True))[:n]) for r in rows]
+
+
 def echo(sim: Simulation, s: dict[str, Any]) -> list[str]:
     wall = s.get("wall_time_s")
     took = f", {wall:.2f} s" if wall is not None else ""
-    return [f"simulate @ {sim.speed:g} rad/s ({sim.method}, {sim.system.nonlinearity}, "
-            f"{sim.t.size - 1} steps{took}): steady={sim.steady}", *harmonic_lines(
-                s["harmonics"])]
+    k = sim.period_multiple
+    period = ("not periodic" if k is None else
+              "period 1 revolution" if k == 1 else f"period {k} revolutions")
+    lines = [f"simulate @ {sim.speed:g} rad/s ({sim.method}, {sim.system.nonlinearity}, "
+             f"{sim.t.size - 1} steps{took}): steady={sim.steady}, {period}"]
+    if "x0_scale" in sim.info:
+        lines.append(f"  start: {sim.info['x0']}")
+    return [*lines, *harmonic_lines(s["harmonics"]), *_peak_lines(s.get("peaks", []))]
 
 
 ANALYSIS = Analysis("simulate", SimulateOptions, simulate, run,

@@ -21,6 +21,7 @@ from .integrators import rk4_constants, rk4_stability_limit, rk4_step, sundials
 from .journal import JournalParameters
 from .newmark import NEWTON_CAP, newmark_banded, newmark_compiled, use_banded
 from .simulation import Simulation
+from .spectrum import Peaks, harmonic_change, period_multiple
 from .stepping import Progress, run_chunks
 from .system import NONLINEARITIES, DynamicSystem, dynamic_system
 
@@ -31,6 +32,7 @@ __all__ = [
     "METHODS",
     "NONLINEARITIES",
     "DynamicSystem",
+    "Peaks",
     "Simulation",
     "dynamic_system",
     "integrate",
@@ -108,30 +110,27 @@ def _check_finite(X: np.ndarray, t: np.ndarray, method: str, system: DynamicSyst
         solver=method, status="non-finite state")
 
 
-def _steady(sim_t: np.ndarray, system: DynamicSystem, q: np.ndarray, qd: np.ndarray,
-            revolutions: int) -> float:
-    """Largest relative change of 1X..3X between the last two windows (inf if too short)."""
-    from ..post import harmonics_from_samples
-
-    T = 2 * np.pi / system.speed
-    if sim_t[-1] - sim_t[0] < 2 * revolutions * T:
-        return float("inf")
+def station_signals(system: DynamicSystem, q: np.ndarray, qd: np.ndarray
+                    ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(displacement, velocity) (n_t, 2) at every journal and unbalance station (at every
+    journal of a system built without a rotor model): where steadiness is judged."""
     model = system.model
     if model is None:
-        nodes_rows = [system.E[i : i + 2] for i in range(0, system.E.shape[0], 2)]
+        rows = [system.E[i : i + 2] for i in range(0, system.E.shape[0], 2)]
     else:
         nodes = sorted({n for n, _, _ in model.bearings} | {n for n, _, _ in model.unbalances})
-        nodes_rows = [system.T[4 * node : 4 * node + 2] for node in nodes]
-    cut = sim_t <= sim_t[-1] - revolutions * T + 1e-12 * T
-    change = 0.0
-    for rows in nodes_rows:
-        y, yd = q @ rows.T, qd @ rows.T
-        a = harmonics_from_samples(sim_t, y, yd, system.speed, 3, revolutions).amplitude
-        b = harmonics_from_samples(sim_t[cut], y[cut], yd[cut], system.speed, 3,
-                                   revolutions).amplitude
-        floor = 1e-3 * max(a[0].max(), 1e-300)
-        change = max(change, float(np.max(np.abs(a - b) / np.maximum(a, floor))))
-    return change
+        rows = [system.T[4 * node : 4 * node + 2] for node in nodes]
+    return [(q @ r.T, qd @ r.T) for r in rows]
+
+
+def _steady(t: np.ndarray, system: DynamicSystem, q: np.ndarray, qd: np.ndarray,
+            revolutions: int, steady_tol: float) -> tuple[int | None, float, list[float]]:
+    """(period in revolutions or None, harmonic change over that period, mismatch per k)."""
+    signals = station_signals(system, q, qd)
+    if not signals:
+        return None, float("inf"), []
+    k, mismatch = period_multiple(t, signals, system.speed, revolutions, steady_tol)
+    return k, harmonic_change(t, signals, system.speed, revolutions, k), mismatch
 
 
 def simulate(
@@ -187,9 +186,10 @@ def simulate(
         and a few ulps of the clearance; see :class:`rotorcas.dynamics.newmark.NewtonTest`)
         is redone with 8, 16, ... up to this cap; ConvergenceError if it still fails.
     revolutions : int
-        Window (whole revolutions) of the harmonics and of the steady-state check.
+        Window (whole revolutions, rounded up to whole periods of the response) of the
+        harmonics, the spectral peaks and the steady-state check.
     steady_tol : float
-        Steady-state criterion (see :class:`Simulation`).
+        Steady-state criterion, for the period and the harmonics (see :class:`Simulation`).
     progress : callable, optional
         ``progress(done_steps, total_steps)``, called after each compiled chunk; return False
         to stop.  Ctrl-C also stops cleanly: the result then has ``completed=False``.
@@ -298,9 +298,12 @@ def integrate(
                                        chunk, progress, max_steps)
         q, qd = X[:, :n], X[:, n:]
     tt = t[: q.shape[0]]
-    change = _steady(tt, system, q, qd, revolutions)
+    period, change, mismatch = _steady(tt, system, q, qd, revolutions, steady_tol)
+    info["period_multiple"] = period
+    info["period_mismatch"] = mismatch
     return Simulation(
         t=tt, q=q, qdot=qd, system=system, method=method, completed=bool(completed),
-        revolutions=revolutions, steady=bool(change <= steady_tol), steady_change=change,
-        newton_iterations=iterations, stats=stats, info=info,
+        revolutions=revolutions, steady=bool(period is not None and change <= steady_tol),
+        steady_change=change, newton_iterations=iterations, stats=stats, info=info,
+        period_multiple=period,
     )

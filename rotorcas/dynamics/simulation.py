@@ -7,8 +7,10 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import ModelError
 from ..post import Harmonics, harmonics_from_samples
 from ..results import Result
+from .spectrum import Peaks, spectrum_peaks, window_revolutions
 from .system import DynamicSystem
 
 __all__ = ["Simulation"]
@@ -33,17 +35,24 @@ class Simulation(Result):
     revolutions : int
         Whole revolutions used by :meth:`harmonics` and :attr:`steady` by default.
     steady : bool
-        True when the harmonics 1X..3X of every journal and unbalance station changed, between
-        the last ``revolutions`` revolutions and the ``revolutions`` before them, by less than
-        ``steady_tol`` of themselves, floored at 1e-3 of the 1X amplitude so that a vanishing
-        harmonic does not count (a harmonic below a thousandth of 1X at some station is
-        therefore only checked to that floor there).
+        True when the response is periodic (:attr:`period_multiple` found) and the harmonics
+        of that period, orders j/k up to 3X, of every journal and unbalance station changed,
+        between the last window of whole periods (``revolutions`` rounded up to a multiple
+        of k) and the window before it, by less than ``steady_tol`` of themselves, floored
+        at 1e-3 of the largest harmonic at that station so that a vanishing harmonic does not
+        count.  A period-2 orbit is thus judged on its 1/2X, 1X, 3/2X, ... and a response
+        that does not repeat (quasi-periodic, chaotic, still drifting) is not steady.
     steady_change : float
-        That largest relative change.
+        That largest relative change (over one-revolution harmonics if no period was found).
     newton_iterations : ndarray or None
         Newmark only: Newton iterations each step needed (corrections above tolerance + 1).
     stats : dict
         Solver statistics.
+    period_multiple : int or None
+        The period of the response in revolutions: the smallest k (up to 8) for which the
+        last ``revolutions`` revolutions at every journal and unbalance station repeat after
+        k revolutions, to ``steady_tol`` of their peak-to-peak range; None if none does
+        (``info["period_mismatch"]`` holds the mismatch of each k).
     info : dict
         How the run started: ``info["x0"]`` says which start (and, for a linear start whose
         orbit leaves a bore, by how much it was scaled into the bores: ``x0_scale``; the
@@ -62,6 +71,7 @@ class Simulation(Result):
     newton_iterations: np.ndarray | None = None
     stats: dict[str, Any] = field(default_factory=dict)
     info: dict[str, Any] = field(default_factory=dict)
+    period_multiple: int | None = None
 
     @property
     def speed(self) -> float:
@@ -82,20 +92,29 @@ class Simulation(Result):
         rows, _ = self._rows(x)
         return self.qdot @ rows.T
 
-    def orbit(self, x: float, revolutions: int | None = None, total: bool = False) -> np.ndarray:
-        """The last ``revolutions`` (default :attr:`revolutions`) of the displacement."""
+    @property
+    def window(self) -> int:
+        """The analysis window, revolutions: :attr:`revolutions` rounded up to whole periods
+        (:attr:`period_multiple`) when the run covers that many."""
+        W = window_revolutions(self.revolutions, self.period_multiple)
         T = 2 * np.pi / self.speed
-        keep = self.t >= self.t[-1] - (revolutions or self.revolutions) * T * (1 + 1e-9)
+        return W if self.t[-1] - self.t[0] >= W * T * (1 - 1e-12) else self.revolutions
+
+    def orbit(self, x: float, revolutions: int | None = None, total: bool = False) -> np.ndarray:
+        """The last ``revolutions`` (default :attr:`window`) of the displacement."""
+        T = 2 * np.pi / self.speed
+        keep = self.t >= self.t[-1] - (revolutions or self.window) * T * (1 + 1e-9)
         return self.displacement(x, total)[keep]
 
     def resampled(self, x: float, revolutions: int | None = None,
                   samples_per_revolution: int = 128) -> tuple[np.ndarray, np.ndarray]:
-        """The last whole revolutions of the displacement at ``x`` on a uniform grid of an
-        exact number of samples per revolution (cubic Hermite interpolation of the steps,
-        fourth-order accurate): ``(t, d)`` with d (m, 2), ready for an FFT without leakage."""
+        """The last whole revolutions (default :attr:`window`) of the displacement at ``x``
+        on a uniform grid of an exact number of samples per revolution (cubic Hermite
+        interpolation of the steps, fourth-order accurate): ``(t, d)`` with d (m, 2), ready
+        for an FFT without leakage."""
         from scipy.interpolate import CubicHermiteSpline
 
-        revs = revolutions or self.revolutions
+        revs = revolutions or self.window
         span = revs * 2 * np.pi / self.speed
         m = revs * samples_per_revolution
         t = self.t[-1] - span + span * np.arange(m) / m
@@ -103,6 +122,34 @@ class Simulation(Result):
         return t, spline(t)
 
     def harmonics(self, x: float, n: int = 5, revolutions: int | None = None) -> Harmonics:
-        """Amplitude and phase of 1X..nX in Y and Z over the last whole revolutions."""
+        """Amplitude and phase of 1X..nX in Y and Z over the last whole revolutions (default
+        :attr:`window`: whole periods, so that a subharmonic does not leak into them).
+
+        The integer orders only; :meth:`peaks` gives every peak of the spectrum (1/2X of a
+        period-2 orbit, a non-synchronous whirl)."""
         return harmonics_from_samples(self.t, self.displacement(x), self.velocity(x),
-                                      self.speed, n, revolutions or self.revolutions)
+                                      self.speed, n, revolutions or self.window)
+
+    def peaks(self, x: float, n: int = 8, max_order: float = 5.0,
+              threshold: float = 1e-3) -> Peaks:
+        """The spectrum's largest peaks at station ``x`` (Y and Z, zero-to-peak), up to
+        ``max_order`` X, subharmonic and non-synchronous ones included.
+
+        A periodic response (:attr:`period_multiple` k) gives exact lines at the orders j/k
+        over :attr:`window`; otherwise the peaks of a Hann-windowed spectrum of the last
+        :attr:`revolutions` revolutions (see :mod:`rotorcas.dynamics.spectrum`).
+
+        Raises
+        ------
+        ModelError
+            If the run is shorter than the window.
+        """
+        W = window_revolutions(self.revolutions, self.period_multiple)
+        period = self.period_multiple if W == self.window else None
+        T = 2 * np.pi / self.speed
+        if self.t[-1] - self.t[0] < self.window * T * (1 - 1e-12):
+            raise ModelError(f"the run covers {(self.t[-1] - self.t[0]) / T:.2f} revolutions; "
+                             f"its spectrum over {self.window} whole revolutions needs a "
+                             "longer run or fewer revolutions")
+        return spectrum_peaks(self.t, self.displacement(x), self.velocity(x), self.speed,
+                              self.revolutions, period, n, max_order, threshold)
