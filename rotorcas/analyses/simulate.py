@@ -81,7 +81,7 @@ class SimulationPresenter(Presenter):
     units: ClassVar[dict[str, str]] = {"speed": "rad/s", "steady_change": ""}
 
     def summary(self, sim: Simulation) -> dict[str, Any]:
-        start = {k: sim.info[k] for k in ("x0", "x0_scale") if k in sim.info}
+        start: dict[str, Any] = {k: sim.info[k] for k in ("x0", "x0_scale") if k in sim.info}
         return {"speed_rad_s": sim.speed, "method": sim.method,
                 "nonlinearity": sim.system.nonlinearity, "steps": int(sim.t.size - 1),
                 "t_end_s": float(sim.t[-1]), "steady": sim.steady,
