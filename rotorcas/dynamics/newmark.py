@@ -173,13 +173,20 @@ class NewtonTest:
         self.floor = ULPS * np.finfo(float).eps * scale
         self.umax = 0.0
 
+    def _journal(self, X: np.ndarray, offset: int) -> np.ndarray:
+        """E times the block of X (m, 3n) that starts at column ``offset``."""
+        cols = self.system.journal_columns
+        if cols is not None:  # a selection (every rotor model): no product needed
+            return X[:, offset + cols]
+        return X[:, offset : offset + self.n] @ self.E.T
+
     def tolerance(self, x_prev: np.ndarray, X: np.ndarray) -> np.ndarray:
         """The tolerance (m,) of the steps X (m, 3n) that follow the state ``x_prev``."""
-        n, E = self.n, self.E
-        u = np.abs(X[:, :n] @ E.T).max(axis=1)
+        n = self.n
+        u = np.abs(self._journal(X, 0)).max(axis=1)
         umax = np.maximum(np.maximum.accumulate(u), self.umax)
-        a = X[:, 2 * n :] @ E.T
-        da = np.diff(np.vstack([x_prev[2 * n :] @ E.T, a]), axis=0)
+        a = self._journal(np.vstack([x_prev[None], X]), 2 * n)
+        da = np.diff(a, axis=0)
         tau = self.dt**2 / 12.0 * np.abs(da).max(axis=1)
         tol = np.maximum(np.maximum(RELATIVE_TOL * umax, TRUNCATION_FRACTION * tau),
                          np.maximum(self.floor, ULPS * np.finfo(float).eps * umax))
@@ -188,7 +195,7 @@ class NewtonTest:
     def accept(self, X: np.ndarray) -> None:
         """Record accepted steps (the running largest displacement)."""
         if X.size and self.E.size:
-            self.umax = max(self.umax, float(np.abs(X[:, : self.n] @ self.E.T).max()))
+            self.umax = max(self.umax, float(np.abs(self._journal(X, 0)).max()))
 
 
 @dataclass(frozen=True)
@@ -256,8 +263,7 @@ def _drive(system: DynamicSystem, dt: float, cap: int, X: np.ndarray, t: np.ndar
                 tol = test.tolerance(X[pos], Xm)
                 ok = (Cm[:, -1] <= tol) & np.all(np.isfinite(Xm), axis=1)
                 j = m if ok.all() else int(np.argmin(ok))
-                iterations[pos : pos + j] = [_first_passing(c, tl)
-                                             for c, tl in zip(Cm[:j], tol[:j], strict=True)]
+                iterations[pos : pos + j] = np.argmax(Cm[:j] <= tol[:j, None], axis=1) + 1
             else:
                 iterations[pos : pos + m] = 1
             X[pos + 1 : pos + 1 + j] = Xm[:j]
