@@ -45,7 +45,9 @@ class Simulation(Result):
     steady_change : float
         That largest relative change (over one-revolution harmonics if no period was found).
     newton_iterations : ndarray or None
-        Newmark only: Newton iterations each step needed (corrections above tolerance + 1).
+        Newmark only: at each step, the Newton iteration whose correction first passed
+        :class:`~rotorcas.dynamics.newmark.NewtonTest` (``stats["newton_steps_redone"]``
+        counts the steps that needed more than the 4 of the compiled chunks).
     stats : dict
         Solver statistics.
     period_multiple : int or None
