@@ -7,6 +7,7 @@ and a Newton loop per step (the paper's scheme), CasADi's cvodes or idas, or a f
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 import numpy as np
@@ -17,15 +18,21 @@ from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .banded import BandedLU
 from .integrators import rk4_constants, rk4_stability_limit, rk4_step, sundials
-from .newmark import newmark_banded, newmark_operators, newmark_step, use_banded
+from .journal import JournalParameters
+from .newmark import NEWTON_CAP, newmark_banded, newmark_compiled, use_banded
 from .simulation import Simulation
+from .spectrum import Peaks, harmonic_change, period_multiple
 from .stepping import Progress, run_chunks
 from .system import NONLINEARITIES, DynamicSystem, dynamic_system
 
+_log = logging.getLogger(__name__)
+
 __all__ = [
+    "LINEAR_START_FRACTION",
     "METHODS",
     "NONLINEARITIES",
     "DynamicSystem",
+    "Peaks",
     "Simulation",
     "dynamic_system",
     "integrate",
@@ -36,56 +43,94 @@ __all__ = [
 METHODS = ("newmark", "cvodes", "idas", "rk4")
 
 
-def _initial_state(system: DynamicSystem, x0: Any) -> tuple[np.ndarray, np.ndarray]:
+#: a linear start whose orbit leaves a bore is scaled to this fraction of the clearance
+#: that the static position leaves
+LINEAR_START_FRACTION = 0.9
+
+
+def _linear_start(system: DynamicSystem) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+    """The linear steady-state orbit at t = 0, scaled into the bores if it leaves one."""
+    X = system.harmonic_response()
+    q0, v0 = X.real.copy(), (1j * system.speed * X).real.copy()
+    info: dict[str, Any] = {"x0": "linear"}
+    journals = system.journals
+    if journals is None or system.E.size == 0:
+        return q0, v0, info
+    xs, clearance = journals
+    U = (system.E @ X).reshape(-1, 2)                   # complex (y, z) amplitude per journal
+    u0 = JournalParameters.positions(system.p).reshape(-1, 2)
+    phase = np.exp(1j * np.linspace(0.0, 2 * np.pi, 361))
+    orbit = np.real(U[:, :, None] * phase)              # (nb, 2, phases)
+    eps = np.hypot(u0[:, :1] + orbit[:, 0], u0[:, 1:] + orbit[:, 1]).max(axis=1) / clearance
+    info["x0_eccentricity"] = float(eps.max())
+    if eps.max() < 1.0:
+        return q0, v0, info
+    room = clearance - np.hypot(u0[:, 0], u0[:, 1])
+    reach = np.hypot(orbit[:, 0], orbit[:, 1]).max(axis=1)
+    scale = float(np.min(LINEAR_START_FRACTION * room / np.maximum(reach, 1e-300)))
+    j = int(np.argmax(eps))
+    info.update(x0_scale=scale, x0_eccentricity_linear=float(eps[j]), x0=(
+        f"linear, scaled by {scale:.3g}: the linear unbalance orbit reaches eccentricity "
+        f"{eps[j]:.3g} at the bearing at x={xs[j]:g} m (outside the bore), so the start is "
+        f"that orbit scaled to {LINEAR_START_FRACTION:g} of the clearance the static "
+        "position leaves in every bore"))
+    _log.info("simulate: %s", info["x0"])
+    return scale * q0, scale * v0, info
+
+
+def _initial_state(system: DynamicSystem, x0: Any
+                   ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     n = system.n
     if hasattr(x0, "state") and hasattr(x0, "floquet_multipliers"):  # a PeriodicOrbit
-        x0 = x0.state(0.0)
+        return (*_initial_state(system, x0.state(0.0))[:2], {"x0": "periodic orbit"})
     if isinstance(x0, str):
         choice("x0", x0, ("equilibrium", "linear"))
         if x0 == "equilibrium":
-            return np.zeros(n), np.zeros(n)
-        X = system.harmonic_response()
-        return X.real.copy(), (1j * system.speed * X).real.copy()
+            return np.zeros(n), np.zeros(n), {"x0": "equilibrium"}
+        return _linear_start(system)
     arr = np.asarray(x0, dtype=float).reshape(-1)
     if arr.size != 2 * n or not np.all(np.isfinite(arr)):
         raise ModelError(f"x0 must be 'equilibrium', 'linear' or {2 * n} finite numbers (q, v)")
-    return arr[:n].copy(), arr[n:].copy()
+    return arr[:n].copy(), arr[n:].copy(), {"x0": "given"}
 
 
-def _check_finite(X: np.ndarray, t: np.ndarray, method: str) -> None:
+def _check_finite(X: np.ndarray, t: np.ndarray, method: str, system: DynamicSystem) -> None:
+    """ConvergenceError naming the time, the bearing and the eccentricity it had reached
+    when the states turn non-finite."""
     bad = ~np.all(np.isfinite(X), axis=1)
-    if np.any(bad):
-        k = int(np.argmax(bad))
-        raise ConvergenceError(
-            f"{method} produced non-finite states at t={t[k]:.6g} s (a journal reaching its "
-            "bore makes the film force singular); reduce the unbalance or dt",
-            solver=method, status="non-finite state")
+    if not np.any(bad):
+        return
+    k = int(np.argmax(bad))
+    last = max(k - 1, 0)
+    where = (f": at t={t[last]:.6g} s, the last finite state, "
+             f"{system.journal_report(X[last, : system.n])}")
+    raise ConvergenceError(
+        f"{method} produced a non-finite state at t={t[k]:.6g} s{where} (a journal reaching "
+        "its bore makes the film force singular); reduce the unbalance or dt",
+        solver=method, status="non-finite state")
 
 
-def _steady(sim_t: np.ndarray, system: DynamicSystem, q: np.ndarray, qd: np.ndarray,
-            revolutions: int) -> float:
-    """Largest relative change of 1X..3X between the last two windows (inf if too short)."""
-    from ..post import harmonics_from_samples
-
-    T = 2 * np.pi / system.speed
-    if sim_t[-1] - sim_t[0] < 2 * revolutions * T:
-        return float("inf")
+def station_signals(system: DynamicSystem, q: np.ndarray, qd: np.ndarray
+                    ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(displacement, velocity) (n_t, 2) at every journal and unbalance station (at every
+    journal of a system built without a rotor model): where steadiness is judged."""
     model = system.model
     if model is None:
-        nodes_rows = [system.E[i : i + 2] for i in range(0, system.E.shape[0], 2)]
+        rows = [system.E[i : i + 2] for i in range(0, system.E.shape[0], 2)]
     else:
         nodes = sorted({n for n, _, _ in model.bearings} | {n for n, _, _ in model.unbalances})
-        nodes_rows = [system.T[4 * node : 4 * node + 2] for node in nodes]
-    cut = sim_t <= sim_t[-1] - revolutions * T + 1e-12 * T
-    change = 0.0
-    for rows in nodes_rows:
-        y, yd = q @ rows.T, qd @ rows.T
-        a = harmonics_from_samples(sim_t, y, yd, system.speed, 3, revolutions).amplitude
-        b = harmonics_from_samples(sim_t[cut], y[cut], yd[cut], system.speed, 3,
-                                   revolutions).amplitude
-        floor = 1e-3 * max(a[0].max(), 1e-300)
-        change = max(change, float(np.max(np.abs(a - b) / np.maximum(a, floor))))
-    return change
+        rows = [system.T[4 * node : 4 * node + 2] for node in nodes]
+    return [(q @ r.T, qd @ r.T) for r in rows]
+
+
+def _steady(t: np.ndarray, system: DynamicSystem, q: np.ndarray, qd: np.ndarray,
+            revolutions: int, steady_tol: float) -> tuple[int | None, float, list[float]]:
+    """(period in revolutions or None, harmonic change over that period, mismatch per k)."""
+    signals = station_signals(system, q, qd)
+    if not signals:
+        return None, float("inf"), []
+    k, mismatch = period_multiple(t, signals, system.speed, revolutions, steady_tol)
+    return k, harmonic_change(t, signals, system.speed, revolutions, k), mismatch
 
 
 def simulate(
@@ -100,7 +145,7 @@ def simulate(
     modes: int | None = None,
     rtol: float = 1e-8,
     atol: float = 1e-13,
-    newton_iterations: int = 4,
+    newton_iterations: int = NEWTON_CAP,
     revolutions: int = 10,
     steady_tol: float = 5e-3,
     progress: Progress | None = None,
@@ -123,7 +168,10 @@ def simulate(
         Bearing model (see :mod:`rotorcas.dynamics.system`).
     x0 : "equilibrium", "linear", PeriodicOrbit or array (2n,)
         Start at rest at the equilibrium (as the paper), on the linear steady-state orbit, on
-        a periodic orbit of the same system (at its t = 0), or at given reduced (q, v).
+        a periodic orbit of the same system (at its t = 0), or at given reduced (q, v).  A
+        linear orbit that leaves a bore (eccentricity >= 1 with the static position added)
+        is scaled so that it stays within 0.9 of the clearance the static position leaves
+        in every bore; ``sim.info["x0"]`` says so and by how much (``"x0_scale"``).
     equilibrium : StaticSolution, optional
         Reuse a static solution of the same speed.
     modes : int, optional
@@ -132,11 +180,16 @@ def simulate(
     rtol, atol : float
         cvodes/idas tolerances (atol in m and m/s).
     newton_iterations : int
-        Newton iterations per Newmark step (their convergence is checked).
+        Newmark: the cap on Newton iterations per step.  Every step runs 4 (compiled); a
+        step whose last correction exceeds what it can reach (the larger of 1e-9 of the
+        largest journal displacement, a thousandth of the step's truncation error estimate
+        and a few ulps of the clearance; see :class:`rotorcas.dynamics.newmark.NewtonTest`)
+        is redone with 8, 16, ... up to this cap; ConvergenceError if it still fails.
     revolutions : int
-        Window (whole revolutions) of the harmonics and of the steady-state check.
+        Window (whole revolutions, rounded up to whole periods of the response) of the
+        harmonics, the spectral peaks and the steady-state check.
     steady_tol : float
-        Steady-state criterion (see :class:`Simulation`).
+        Steady-state criterion, for the period and the harmonics (see :class:`Simulation`).
     progress : callable, optional
         ``progress(done_steps, total_steps)``, called after each compiled chunk; return False
         to stop.  Ctrl-C also stops cleanly: the result then has ``completed=False``.
@@ -148,6 +201,13 @@ def simulate(
     Returns
     -------
     Simulation
+
+    Raises
+    ------
+    ConvergenceError
+        A Newmark step's Newton loop fails at the cap, or the state turns non-finite (the
+        message names the bearing, the time and the eccentricity its journal had reached),
+        or cvodes/idas fail.
 
     Examples
     --------
@@ -176,7 +236,7 @@ def integrate(
     x0: Any = "equilibrium",
     rtol: float = 1e-8,
     atol: float = 1e-13,
-    newton_iterations: int = 4,
+    newton_iterations: int = NEWTON_CAP,
     revolutions: int = 10,
     steady_tol: float = 5e-3,
     progress: Progress | None = None,
@@ -191,6 +251,8 @@ def integrate(
         raise ModelError(f"newton_iterations must be a positive integer, got "
                          f"{fmt(newton_iterations)}: Newmark needs at least one Newton iteration "
                          "per step")
+    if method == "newmark":
+        newton_iterations = int(newton_iterations)
     if method in ("cvodes", "idas"):
         positive("rtol", rtol)
         positive("atol", atol)
@@ -199,7 +261,7 @@ def integrate(
         raise ModelError(f"t_end={t_end:g} must be a whole number of steps dt={dt:g}")
     n = system.n
     t = dt * np.arange(n_steps + 1)
-    q0, v0 = _initial_state(system, x0)
+    q0, v0, info = _initial_state(system, x0)
     iterations = None
     stats: dict[str, Any] = {}
     if method == "newmark":
@@ -207,49 +269,41 @@ def integrate(
         if system.E.size:
             u, v = system.E @ q0, system.E @ v0
             f0 = f0 + system.E.T @ system.f_nl(u, v, system.p).full().ravel()
+        x_start = np.concatenate([q0, v0, np.zeros(n)])
         if use_banded(system):
             P, Mv, _, _ = system.sparse
-            a0 = BandedLU(P, Mv).solve(f0 - system.D @ v0 - system.K @ q0)
-            X, corr, completed = newmark_banded(system, dt, newton_iterations,
-                                                np.concatenate([q0, v0, a0]), t, chunk,
-                                                progress)
+            x_start[2 * n :] = BandedLU(P, Mv).solve(f0 - system.D @ v0 - system.K @ q0)
+            run = newmark_banded(system, dt, newton_iterations, x_start, t, chunk, progress)
             stats["newmark"] = "banded"
         else:
-            a0 = np.linalg.solve(system.M, f0 - system.D @ v0 - system.K @ q0)
-            X, diags, completed = run_chunks(newmark_step(system, newton_iterations),
-                                             np.concatenate([q0, v0, a0]), t,
-                                             newmark_operators(system, dt), chunk, progress)
-            corr = diags[0]
+            x_start[2 * n :] = np.linalg.solve(system.M, f0 - system.D @ v0 - system.K @ q0)
+            run = newmark_compiled(system, dt, newton_iterations, x_start, t, chunk, progress)
             stats["newmark"] = "compiled"
-        _check_finite(X, t, "newmark")
+        X, completed = run.X, run.completed
+        _check_finite(X, t, "newmark", system)
         q, qd = X[:, :n], X[:, n : 2 * n]
-        if system.E.size:
-            tol = 1e-9 * max(np.abs(q @ system.E.T).max(), 1e-300)
-            if np.any(corr[:, -1] > tol) or not np.all(np.isfinite(corr)):
-                bad = int(np.argmax((corr[:, -1] > tol) | ~np.isfinite(corr[:, -1])))
-                raise ConvergenceError(
-                    f"Newmark's Newton loop did not converge at t={t[bad + 1]:.6g} s within "
-                    f"{newton_iterations} iterations (last correction {corr[bad, -1]:.3g} m); "
-                    "raise newton_iterations or reduce dt",
-                    solver="newmark", status="newton not converged",
-                )
-            iterations = 1 + np.sum(corr[:, :-1] > tol, axis=1)
+        if system.E.size and run.iterations.size:
+            iterations = run.iterations
             stats["newton_iterations_mean"] = float(iterations.mean())
             stats["newton_iterations_max"] = int(iterations.max())
+            stats["newton_steps_redone"] = run.redone
     elif method == "rk4":
         consts = rk4_constants(system, dt)
         X, _, completed = run_chunks(rk4_step(system), np.concatenate([q0, v0]), t, consts,
                                      chunk, progress)
-        _check_finite(X, t, "rk4")
+        _check_finite(X, t, "rk4", system)
         q, qd = X[:, :n], X[:, n:]
     else:
         X, completed, stats = sundials(system, method, np.concatenate([q0, v0]), t, rtol, atol,
                                        chunk, progress, max_steps)
         q, qd = X[:, :n], X[:, n:]
     tt = t[: q.shape[0]]
-    change = _steady(tt, system, q, qd, revolutions)
+    period, change, mismatch = _steady(tt, system, q, qd, revolutions, steady_tol)
+    info["period_multiple"] = period
+    info["period_mismatch"] = mismatch
     return Simulation(
         t=tt, q=q, qdot=qd, system=system, method=method, completed=bool(completed),
-        revolutions=revolutions, steady=bool(change <= steady_tol), steady_change=change,
-        newton_iterations=iterations, stats=stats,
+        revolutions=revolutions, steady=bool(period is not None and change <= steady_tol),
+        steady_change=change, newton_iterations=iterations, stats=stats, info=info,
+        period_multiple=period,
     )

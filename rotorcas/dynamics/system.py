@@ -138,11 +138,60 @@ class DynamicSystem:
     reduction_error: float = 0.0
 
     def station_rows(self, x: float) -> tuple[np.ndarray, np.ndarray]:
-        """(rows of T, static (y, z)) of the Y and Z DOFs at station ``x``."""
+        """(rows of T, static (y, z)) of the Y and Z DOFs at station ``x``.
+
+        Raises
+        ------
+        ModelError
+            If ``x`` is not a finite number inside the rotor's span, or no shaft node is
+            there (the message names the nearest nodes).
+        """
         if self.model is None or self.D0 is None:
             raise ModelError("this system was built without a rotor model: no stations")
-        node = self.model.node(x)
+        xs = np.asarray(self.model.x, dtype=float)
+        lo, hi = float(xs.min()), float(xs.max())
+        try:
+            xv = float(x)
+        except (TypeError, ValueError):
+            raise ModelError(f"station x={x!r} is not a number: give it in m inside the "
+                             f"rotor's span [{lo:g}, {hi:g}] m") from None
+        # NaN compares false with every node, so the nearest-node lookup would take node 0
+        if not np.isfinite(xv) or not lo - 1e-9 <= xv <= hi + 1e-9:
+            raise ModelError(f"station x={xv:g} m is outside the rotor's span "
+                             f"[{lo:g}, {hi:g}] m")
+        node = self.model.node(xv)
         return self.T[4 * node : 4 * node + 2], self.D0[4 * node : 4 * node + 2]
+
+    @functools.cached_property
+    def journals(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(x, clearance)`` of every oil-film bearing (axial order, m), or None for a
+        system built without a rotor model."""
+        if self.model is None:
+            return None
+        rec = [(float(x), float(brg.clearance)) for _, x, brg in self.model.bearings]
+        return (np.array([r[0] for r in rec]), np.array([r[1] for r in rec]))
+
+    def eccentricity(self, q: np.ndarray) -> np.ndarray | None:
+        """Eccentricity ratio |static position + E q| / clearance of every journal, (n_t, nb)
+        for states q (n_t, n); None without a rotor model."""
+        if self.journals is None or self.E.size == 0:
+            return None
+        u = np.atleast_2d(q) @ self.E.T + JournalParameters.positions(self.p)
+        r = np.hypot(u[:, 0::2], u[:, 1::2])
+        return np.asarray(r / self.journals[1])
+
+    def journal_report(self, q: np.ndarray) -> str:
+        """Where the journals are at the state q (n,), for an error message: the bearing
+        with the largest eccentricity and that eccentricity."""
+        ecc = self.eccentricity(q)
+        if ecc is not None and self.journals is not None:
+            j = int(np.argmax(ecc[0]))
+            out = (f"the journal of the bearing at x={self.journals[0][j]:g} m is at "
+                   f"eccentricity {ecc[0, j]:.4g} of its clearance")
+            return out + (" (outside the bore)" if ecc[0, j] >= 1.0 else "")
+        if self.E.size:
+            return f"the journals are {np.abs(self.E @ q).max():.3g} m from equilibrium"
+        return "there are no journals"
 
     @functools.cached_property
     def sparse(self) -> tuple[Pattern, np.ndarray, np.ndarray, np.ndarray]:
