@@ -36,6 +36,9 @@ that raises stops the sweep at once: the blocks not yet started are cancelled (a
 made here also has its workers stopped rather than waited for); Ctrl-C does the same and
 re-raises KeyboardInterrupt.  The workers ignore SIGINT (the parent stops them) and run with
 BLAS pinned to one thread.
+
+This module holds the grid, the retry rounds and the table; what the workers run and the
+executor that runs it are in :mod:`rotorcas._sweep_workers`.
 """
 
 from __future__ import annotations
