@@ -29,7 +29,7 @@ class ContinuationOptions(Options):
     max_points: int = option(2000, help="safety limit on the number of points", ge=2,
                              le=1_000_000)
     harmonics: int | None = option(None, help="fixed number of harmonics", ge=1, le=1000)
-    harmonic_tol: float = option(1e-7, help="relative truncation of the series", ge=1e-15,
+    harmonic_tol: float = option(1e-6, help="relative truncation of the series", ge=1e-15,
                                  lt=1)
     period_multiple: int = option(1, help="follow a 1/k subharmonic orbit", ge=1, le=100)
     floquet: bool = option(True, help="Floquet multipliers and stability at every point")

@@ -44,9 +44,21 @@ def alive(pid: int) -> bool:
         return False
 
 
-def test_warm_start_failure_is_retried_cold():
-    # issue 16 item 6: at 505 rad/s the orbit at 1 mm does not converge from the orbit at 0,
-    # but converges alone
+def test_warm_start_failure_is_retried_cold(monkeypatch):
+    # issue 16 item 6: a point whose warm start (the previous misalignment's orbit) fails is
+    # solved cold.  The robust Fourier solve no longer fails from that guess (at 505 rad/s
+    # it did), so the warm start's failure is provoked: every solve with a guess fails
+    import rotorcas.periodic as periodic
+
+    real = periodic.periodic_orbit
+
+    def failing_warm(system, *args, guess=None, **kwargs):
+        if guess is not None:
+            raise rc.ConvergenceError("provoked warm-start failure", solver="newton",
+                                      status="provoked")
+        return real(system, *args, **kwargs)
+
+    monkeypatch.setattr(periodic, "periodic_orbit", failing_warm)
     p = rc.load_problem(PROBLEMS / "sarkar2010.toml")
     tab = rc.sweep(p, [505.0], [0.0, 1e-3], analysis="periodic", executor="serial")
     mis = tab.columns["misalignment_m"]

@@ -21,10 +21,11 @@ from rotorcas.errors import ConvergenceError
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 
 
-def _edited(name: str, pattern: str, value: str) -> rc.Rotor:
+def _edited(name: str, pattern: str, value: str, count: int = 1) -> rc.Rotor:
+    """The problem with ``pattern`` replaced (the first ``count`` times; 0: every time)."""
     text = (PROBLEMS / name).read_text()
-    new, count = re.subn(pattern, value, text, count=1, flags=re.M)
-    assert count == 1
+    new, found = re.subn(pattern, value, text, count=count, flags=re.M)
+    assert found >= max(count, 1)
     with tempfile.TemporaryDirectory() as d:
         p = Path(d) / name
         p.write_text(new)
@@ -32,11 +33,13 @@ def _edited(name: str, pattern: str, value: str) -> rc.Rotor:
 
 
 @pytest.mark.parametrize("pattern,value", [
-    (r"^(diameter = )0\.03$", r"\g<1>3e-5"),   # the shaft (first diameter in the file)
+    # (a 30 um shaft under its 30 mm journals is now refused when the rotor is built, by
+    # the journal-diameter check, and the smallest accepted journal is 0.1 mm)
     (r"^(E = )2\.11e11$", r"\g<1>2.11e5"),
 ])
 def test_full_newton_agrees_with_the_condensed_solve(pattern, value):
-    rotor = _edited("jeffcott.toml", pattern, value)
+    # every diameter (shaft and bearings: a journal must match the shaft it sits on)
+    rotor = _edited("jeffcott.toml", pattern, value, count=0)
     model = rotor.model
     eq = rc.static(rotor, speed=500.0)  # condensed onto the journals
     D, _, _, status, _ = newton_equilibrium(model, 500.0, model.gravity_load.copy())
@@ -70,9 +73,10 @@ def test_a_singular_factor_is_a_convergence_error(monkeypatch):
 
 @pytest.mark.parametrize("diameter", ["25.0", "27.0"])
 def test_ipopt_failure_on_a_huge_shaft_is_a_convergence_error(diameter):
-    """A 25-30 m shaft on jeffcott.toml: the eq.-5 sensitivity's CasADi "Evaluation failed"
+    """A 25-30 m shaft (and journals) on jeffcott.toml: the eq.-5 sensitivity's CasADi
+    "Evaluation failed"
     (25 m) or Ipopt's stalled search (27 m) is a ConvergenceError with the status."""
-    rotor = _edited("jeffcott.toml", r"^(diameter = )0\.03$", rf"\g<1>{diameter}")
+    rotor = _edited("jeffcott.toml", r"^(diameter = )0\.03$", rf"\g<1>{diameter}", count=0)
     with pytest.raises(ConvergenceError) as err:
         rc.static(rotor, speed=500.0, method="ipopt")
     assert err.value.solver == "ipopt" and err.value.status
