@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import legendre as npleg
+from scipy.sparse.linalg import LinearOperator, gmres
 
 from .._validate import choice, fmt
 from ..dynamics.system import DynamicSystem
@@ -295,6 +296,13 @@ def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forci
                            "intervals", solver="newton", status="interval newton max_iter")
 
 
+#: above this many first-order states the cyclic Newton system is solved matrix-free (GMRES
+#: on products with the interval transitions, never formed) instead of through the dense
+#: monodromy: N products of 2n x 2n matrices per iteration are most of collocation's cost on
+#: a model of hundreds of DOFs
+MATRIX_FREE_ABOVE = 200
+
+
 def solve_collocation(
     system: DynamicSystem,
     period: float,
@@ -303,7 +311,8 @@ def solve_collocation(
     tol: float = 1e-11,
     max_iter: int = 50,
     journal_states: Callable[[np.ndarray], np.ndarray] | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, IntervalOperators]:
+    monodromy: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, int, IntervalOperators]:
     """Periodic collocation solution from the boundary-state guess ``x0`` (N, 2n).
 
     ``journal_states(t)``, optional: the guess's journal states (u, u') at times t,
@@ -311,7 +320,12 @@ def solve_collocation(
     prediction from x0, which ignores the film and can lie outside the bore).
 
     Returns ``(x, Y, monodromy, iterations, operators)``: boundary states (N, 2n), journal
-    states at the collocation points (N, d, 2 nb2).
+    states at the collocation points (N, d, 2 nb2), and the monodromy of the converged
+    orbit if ``monodromy`` (else None).  The Newton step's cyclic system
+    dx_{k+1} = G_k dx_k + r_k, dx_N = dx_0 is solved through the dense monodromy for small
+    models and matrix-free above :data:`MATRIX_FREE_ABOVE` states (GMRES on
+    (I - M) dx_0 = s, the products with G_k = Phi_x + Phi_F W_k CP taken without forming
+    it), falling back to the dense route if GMRES does not converge.
     """
     ops = IntervalOperators(system, period, scheme)
     N, d, nb2 = ops.N, ops.d, ops.nb2
@@ -327,30 +341,57 @@ def solve_collocation(
         Y, F, Jf = _interval_newton(ops, x, Y, forcing, 1e-3 * tol)
         x_next = x @ ops.Phi_x.T + F.reshape(N, -1) @ ops.Phi_F.T + gk
         r = x_next - np.roll(x, -1, axis=0)  # r_k = Phi_k(x_k) - x_{k+1}
-        G = ops.transitions(Jf)
         floor = roundoff_floor(ops, ops.Phi_F, F.reshape(N, -1), np.abs(x_next).max())
         if np.abs(r).max() <= max(tol * scale, floor):
-            M = np.eye(ops.n2)
-            for Gk in G:
-                M = Gk @ M
-            return x, Y, M, it, ops
-        # cyclic elimination: dx_{k+1} = G_k dx_k + r_k, dx_N = dx_0
-        s = np.zeros(ops.n2)
-        M = np.eye(ops.n2)
-        for k in range(N):
-            s = G[k] @ s + r[k]
-            M = G[k] @ M
-        try:
-            dx0 = np.linalg.solve(np.eye(ops.n2) - M, s)
-        except np.linalg.LinAlgError:
-            raise ConvergenceError("the periodic collocation system is singular (a Floquet "
-                                   "multiplier at +1: a fold)", solver="newton",
-                                   status="singular") from None
-        dx = np.empty_like(x)
-        dx[0] = dx0
-        for k in range(N - 1):
-            dx[k + 1] = G[k] @ dx[k] + r[k]
-        x = x + dx
+            return x, Y, ops.monodromy(Jf) if monodromy else None, it, ops
+        x = x + _cyclic_step(ops, Jf, r)
         scale = max(np.abs(x).max(), 1e-300)
     raise ConvergenceError(f"periodic collocation did not converge in {max_iter} iterations",
                            solver="newton", status="max_iter")
+
+
+def _cyclic_step(ops: IntervalOperators, Jf: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """The Newton correction dx (N, n2) of the periodic collocation equations:
+    dx_{k+1} = G_k dx_k + r_k with dx_N = dx_0."""
+    N, n2 = ops.N, ops.n2
+    if n2 > MATRIX_FREE_ABOVE:
+        WCP = condensed_jacobians(ops.CQ, Jf, ops.CP)  # (N, d nb2, n2): W_k CP
+
+        def G(k: int, v: np.ndarray) -> np.ndarray:
+            return ops.Phi_x @ v + ops.Phi_F @ (WCP[k] @ v)
+
+        s = np.zeros(n2)
+        for k in range(N):
+            s = G(k, s) + r[k]
+
+        def one_minus_m(v: np.ndarray) -> np.ndarray:
+            w = v
+            for k in range(N):
+                w = G(k, w)
+            return v - w
+
+        A = LinearOperator((n2, n2), matvec=one_minus_m, dtype=float)
+        dx0, info = gmres(A, s, rtol=1e-13, atol=0.0, restart=60, maxiter=10)
+        if info == 0 and np.all(np.isfinite(dx0)):
+            dx = np.empty_like(r)
+            dx[0] = dx0
+            for k in range(N - 1):
+                dx[k + 1] = G(k, dx[k]) + r[k]
+            return dx
+    G_all = ops.transitions(Jf)
+    s = np.zeros(n2)
+    M = np.eye(n2)
+    for k in range(N):
+        s = G_all[k] @ s + r[k]
+        M = G_all[k] @ M
+    try:
+        dx0 = np.linalg.solve(np.eye(n2) - M, s)
+    except np.linalg.LinAlgError:
+        raise ConvergenceError("the periodic collocation system is singular (a Floquet "
+                               "multiplier at +1: a fold)", solver="newton",
+                               status="singular") from None
+    dx = np.empty_like(r)
+    dx[0] = dx0
+    for k in range(N - 1):
+        dx[k + 1] = G_all[k] @ dx[k] + r[k]
+    return dx
