@@ -16,21 +16,15 @@ PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 PAPER = (PROBLEMS / "sarkar2010.toml").read_text()
 
 
-def paper_without(tmp_path, *tables):
-    """The paper's problem keeping only [static] and [periodic] (the others are slower)."""
-    keep = []
-    skip = False
-    for line in PAPER.splitlines():
-        if line.startswith("["):
-            skip = line.strip("[] ") in tables
-        if not skip:
-            keep.append(line)
-    p = tmp_path / "paper.toml"
-    p.write_text("\n".join(keep) + "\n")
-    return p
+@pytest.fixture
+def paper_without(without_tables):
+    """``paper_without(tmp_path, *tables)``: the paper's problem without the listed tables
+    (the slower analyses)."""
+    return lambda tmp_path, *tables: without_tables(PROBLEMS / "sarkar2010.toml",
+                                                    set(tables), tmp_path / "paper.toml")
 
 
-def test_run_writes_summary_arrays_and_figures(tmp_path, capsys):
+def test_run_writes_summary_arrays_and_figures(tmp_path, capsys, paper_without):
     problem = paper_without(tmp_path, "modal", "simulate", "continuation", "sweep")
     out = tmp_path / "out"
     assert main(["run", str(problem), "--out", str(out)]) == 0
@@ -130,7 +124,7 @@ def test_solver_failure_exits_3(tmp_path, capsys):
     assert "eps_max" in capsys.readouterr().err
 
 
-def test_missing_speed_is_bad_input(tmp_path, capsys):
+def test_missing_speed_is_bad_input(tmp_path, capsys, paper_without):
     p = paper_without(tmp_path, "modal")
     assert main(["modal", str(p), "--out", str(tmp_path / "o")]) == 2
     assert "--speed" in capsys.readouterr().err

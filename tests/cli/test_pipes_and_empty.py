@@ -75,20 +75,8 @@ def test_a_real_broken_pipe_elsewhere_is_still_an_error(tmp_path, monkeypatch, c
     assert json.loads((out / "summary.json").read_text())["run"]["state"] == "failed"
 
 
-def without_analyses(tmp_path: Path) -> Path:
-    keep, skip = [], False
-    for line in JEFFCOTT.read_text().splitlines():
-        if line.startswith("["):
-            skip = line.strip("[] ") in ANALYSES
-        if not skip:
-            keep.append(line)
-    p = tmp_path / "bare.toml"
-    p.write_text("\n".join(keep) + "\n")
-    return p
-
-
-def test_run_without_analysis_tables_is_bad_input(tmp_path, capsys):
-    p = without_analyses(tmp_path)
+def test_run_without_analysis_tables_is_bad_input(tmp_path, capsys, without_tables):
+    p = without_tables(JEFFCOTT, set(ANALYSES), tmp_path / "bare.toml")
     assert main(["check", str(p)]) == 0
     assert "analyses: none" in capsys.readouterr().out
     out = tmp_path / "o"
