@@ -24,12 +24,13 @@ from .._validate import choice, finite, fmt, positive
 from ..dynamics.system import DynamicSystem, dynamic_system
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
+from .bore import harmonic_amplitudes, harmonic_tail
 from .collocation import CollocationScheme, IntervalOperators, solve_collocation
 from .first_order import journal_jacobians
-from .fourier import FourierOperators, harmonic_amplitudes, harmonic_tail, solve_fourier
+from .fourier import FourierOperators, solve_fourier
 from .monodromy import RadauMonodromy
 from .orbit import PeriodicOrbit, classify_multipliers, fourier_series
-from .robust import Outcome, outcome_info
+from .robust import OrbitAbsent, Outcome, outcome_info
 
 log = logging.getLogger(__name__)
 
@@ -329,6 +330,8 @@ def periodic_orbit(
                     # too few harmonics can have no orbit where the rotor has one (a sharp
                     # orbit whose 2X is a quarter of its 1X): double them, from the start
                     if harmonics is not None or H >= H_max:
+                        if isinstance(err, OrbitAbsent):  # with the evidence
+                            raise err.with_multipliers(_evidence(err)) from None
                         raise
                     out.notes.append(f"no orbit with {H} harmonics ({err.status})")
                     out.path = "direct"
@@ -420,6 +423,19 @@ def _check_harmonics(harmonics: Any, k: int, nb2: int) -> None:
             f"{k}; at most so many that the dense Newton matrix stays under 1 GiB with "
             f"{nb2 // 2} journal(s)), got {fmt(harmonics)}; or leave it out to choose it by "
             "harmonic_tol")
+
+
+def _evidence(absent: OrbitAbsent) -> np.ndarray:
+    """Floquet multipliers of the last orbit a failed homotopy reached (empty if they cannot
+    be computed there: they are evidence for the error, which must not be hidden)."""
+    ops = absent.ops
+    try:
+        scheme = CollocationScheme(FLOQUET.intervals * ops.k, FLOQUET.degree, FLOQUET.points)
+        mu = floquet_multipliers(ops.system, 2 * np.pi / ops.w0,
+                                 _journal_coefficients(absent.U), scheme)
+    except (ConvergenceError, ModelError, np.linalg.LinAlgError, ArithmeticError):
+        return np.zeros(0, complex)
+    return mu if np.all(np.isfinite(mu)) else np.zeros(0, complex)
 
 
 def _resample(coef: np.ndarray, w0: float, N: int) -> np.ndarray:

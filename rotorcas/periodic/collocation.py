@@ -29,6 +29,7 @@ from scipy.sparse.linalg import LinearOperator, gmres
 from .._validate import choice, fmt
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
+from .bore import journal_limit
 from .first_order import FirstOrder, evaluate, force_kernel
 
 __all__ = ["POINTS", "CollocationScheme", "IntervalMaps", "IntervalOperators", "butcher",
@@ -266,9 +267,7 @@ def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forci
     if nb2 == 0:  # a linear rotor: nothing to solve inside the intervals
         return (Y, *ops.forces(Y))
     lin = x @ ops.CP.T + forcing
-    from .fourier import _journal_limit
-
-    limit = _journal_limit(ops.system)
+    limit = journal_limit(ops.system)
     for _ in range(max_iter):
         F, Jf = ops.forces(Y)
         R = Y.reshape(N, -1) - lin - F.reshape(N, -1) @ ops.CQ.T

@@ -25,7 +25,8 @@ from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from ..post import Harmonics
 from ..results import Result
-from .fourier import FourierOperators, _journal_limit, harmonic_amplitudes, harmonic_tail
+from .bore import harmonic_amplitudes, harmonic_tail, journal_limit
+from .fourier import FourierOperators
 from .orbit import (
     STABILITY_TOL,
     classify_multipliers,
@@ -213,7 +214,7 @@ class _Tracker:
                 return None
             # damped so that every journal stays inside 90 % of its remaining clearance:
             # near a fold pressed against the film, a full step lands outside the bore
-            limit = _journal_limit(ops.system)
+            limit = journal_limit(ops.system)
             alpha = 1.0 if limit is None else limit.step(U, self.unscaled(dz)[0])
             dz = alpha * dz
             last = (R, J, dz[:-1] * self.u_ref, float(dz[-1] * self.w_ref))
@@ -234,7 +235,7 @@ class _Tracker:
                   ops: FourierOperators) -> np.ndarray:
         """z + ds t, shortened so that the journals stay within half of their remaining
         clearance (a predictor outside the bore gives the corrector nothing to work on)."""
-        limit = _journal_limit(ops.system)
+        limit = journal_limit(ops.system)
         if limit is not None:
             U = self.unscaled(z)[0]
             ds *= limit.step(U, ds * self.unscaled(t)[0], 0.5)
@@ -551,7 +552,7 @@ def _new_harmonics(tr: _Tracker, U: np.ndarray, w: float, t: np.ndarray, H_max: 
         ops_H = FourierOperators(tr.family(w), tr.k, H)
         try:
             _, U_H = damped_newton(ops_H, (z_H[:-1] * tr.u_ref).reshape(-1, tr.nb2).T,
-                                   tr.tol, 30, _journal_limit(ops_H.system))
+                                   tr.tol, 30, journal_limit(ops_H.system))
         except NewtonStall:
             break
         ops, U_new = ops_H, U_H

@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dynamics.journal import JournalParameters
 from ..dynamics.system import DynamicSystem
+from .bore import harmonic_amplitudes, harmonic_tail, journal_limit
 from .first_order import evaluate, force_kernel
-from .robust import Limit, Outcome, solve_robust
+from .robust import Outcome, solve_robust
 
 __all__ = ["FourierOperators", "dense_receptances", "harmonic_amplitudes", "harmonic_tail",
            "receptances", "solve_fourier"]
@@ -153,30 +153,6 @@ class FourierOperators:
         return Q
 
 
-def _journal_limit(system: DynamicSystem) -> Limit | None:
-    """Static journal positions and clearances, for keeping film iterates inside the bore."""
-    if system.nonlinearity != "film" or system.model is None:
-        return None
-    s0 = JournalParameters.positions(system.p)
-    clear = np.array([brg.clearance for _, _, brg in system.model.bearings])
-    return Limit(s0, clear)
-
-
-def harmonic_amplitudes(U: np.ndarray) -> np.ndarray:
-    """Largest amplitude over the journals of harmonics 1..H of the samples U (2nb, 2H+1),
-    as two-sided coefficients."""
-    N = U.shape[1]
-    coef = (np.fft.fft(U, axis=1) / N)[:, 1 : (N - 1) // 2 + 1]
-    return np.abs(coef).max(axis=0) if coef.shape[0] else np.zeros(coef.shape[1])
-
-
-def harmonic_tail(amp: np.ndarray) -> float:
-    """The upper half of the harmonic amplitudes ``amp`` relative to the largest."""
-    if not amp.size:
-        return 0.0
-    return float(amp[amp.size // 2 :].max() / max(amp.max(), 1e-300))
-
-
 def solve_fourier(
     system: DynamicSystem,
     period_multiple: int,
@@ -210,6 +186,6 @@ def solve_fourier(
         U = ops.U_unb.copy() if U0 is None else np.asarray(U0, dtype=float).copy()
         out.iterations, out.residual = 0, 0.0
         return ops.coefficients(U), U, 0, 0.0, ops
-    Q, U = solve_robust(ops, U0, tol, max_iter, _journal_limit(system), grow_above, out)
+    Q, U = solve_robust(ops, U0, tol, max_iter, journal_limit(system), grow_above, out)
     coef = None if Q is None else ops.coefficients(U)
     return coef, U, out.iterations, out.residual, ops

@@ -13,7 +13,8 @@ import numpy as np
 
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .fourier import FourierOperators, _journal_limit
+from .bore import journal_limit
+from .fourier import FourierOperators
 
 __all__ = ["solve_fourier_ipopt"]
 
@@ -33,7 +34,7 @@ def solve_fourier_ipopt(
     F = fmap(U, V, ca.DM(system.p))
     R = (ca.vec(U) - ca.mtimes(ca.DM(ops.L), ca.vec(F)) - ca.DM(ops.U_unb.T.ravel())) / scale
     g, lbg, ubg = [R], [np.zeros(nb2 * N)], [np.zeros(nb2 * N)]
-    limit = _journal_limit(system)
+    limit = journal_limit(system)
     if limit is not None:
         s0, clear = limit.s0, limit.clearance
         for j in range(nb2 // 2):

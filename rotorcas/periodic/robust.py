@@ -16,36 +16,31 @@ Floquet multipliers of the last orbit on the path.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
-from ..equilibrium.common import step_to_boundary
 from ..errors import ConvergenceError
+from .bore import Limit, harmonic_amplitudes
 
-if TYPE_CHECKING:
-    from .fourier import FourierOperators
-
-__all__ = ["Limit", "NewtonStall", "damped_newton", "unbalance_homotopy"]
+__all__ = ["FourierProblem", "NewtonStall", "OrbitAbsent", "Outcome", "damped_newton",
+           "solve_robust", "unbalance_homotopy"]
 
 
-@dataclass(frozen=True)
-class Limit:
-    """Static journal positions s0 (2 nb,) and the clearances (nb,) that bound the film
-    iterates; ``None`` in place of a Limit for models without a bore (quadratic forces)."""
+class FourierProblem(Protocol):
+    """What the globalised solve needs of the Fourier equations
+    (:class:`~rotorcas.periodic.fourier.FourierOperators` is one)."""
 
-    s0: np.ndarray
-    clearance: np.ndarray
+    nb2: int
+    N: int
+    H: int
+    k: int
+    w0: float
+    U_unb: np.ndarray
+    system: Any
 
-    def eccentricity(self, U: np.ndarray) -> np.ndarray:
-        """Largest eccentricity ratio of each journal over the samples U (2 nb, N)."""
-        P = (self.s0[:, None] + U).reshape(self.clearance.size, 2, -1)
-        return np.hypot(P[:, 0], P[:, 1]).max(axis=1) / self.clearance
-
-    def step(self, U: np.ndarray, dU: np.ndarray, fraction: float = 0.9) -> float:
-        """Largest alpha in (0, 1] keeping every sample within ``fraction`` of its remaining
-        distance to the bore (see :func:`~rotorcas.equilibrium.common.step_to_boundary`)."""
-        return step_to_boundary(self.s0[:, None] + U, dU, self.clearance, fraction)
+    def residual(self, U: np.ndarray, load: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        ...
 
 
 class NewtonStall(Exception):
@@ -70,7 +65,7 @@ def _finite(R: np.ndarray) -> bool:
     return bool(np.all(np.isfinite(R)))
 
 
-def damped_newton(ops: FourierOperators, U: np.ndarray, tol: float, max_iter: int,
+def damped_newton(ops: FourierProblem, U: np.ndarray, tol: float, max_iter: int,
                   limit: Limit | None, load: float = 1.0, grow_above: float | None = None,
                   out: Outcome | None = None) -> tuple[np.ndarray | None, np.ndarray]:
     """Newton on R(U, load) = 0 with a backtracking line search on max|R| that refuses
@@ -81,8 +76,6 @@ def damped_newton(ops: FourierOperators, U: np.ndarray, tol: float, max_iter: in
     :func:`~rotorcas.periodic.fourier.solve_fourier`).  Raises :class:`NewtonStall` when the
     line search fails, the start is not finite, or ``max_iter`` is reached.
     """
-    from .fourier import harmonic_amplitudes
-
     out = out if out is not None else Outcome()
     nb2, N, H = ops.nb2, ops.N, ops.H
     unb = load * np.abs(ops.U_unb).max()
@@ -126,7 +119,7 @@ PATH_TOL = 1e-7
 WALL = 0.995
 
 
-def unbalance_homotopy(ops: FourierOperators, tol: float, limit: Limit | None,
+def unbalance_homotopy(ops: FourierProblem, tol: float, limit: Limit | None,
                        out: Outcome) -> np.ndarray:
     """The orbit at the full unbalance, followed from the equilibrium by pseudo-arclength
     continuation in (U, lam).  Raises ConvergenceError with the evidence when the path
@@ -224,62 +217,60 @@ def unbalance_homotopy(ops: FourierOperators, tol: float, limit: Limit | None,
     raise _absence(ops, U, lam, eps_max, limit, t)
 
 
-def _absence(ops: FourierOperators, U: np.ndarray, lam: float, eps: np.ndarray,
-             limit: Limit | None, t: np.ndarray) -> ConvergenceError:
-    """The error for a homotopy that did not reach the full unbalance, with its evidence."""
-    w = ops.system.speed
-    where = f"at {w:g} rad/s"
-    mu = _last_multipliers(ops, U)
-    evidence = ""
-    if mu.size:
+class OrbitAbsent(ConvergenceError):
+    """No periodic orbit reached by the homotopy: which absence (``status`` "wall",
+    "turned back" or "stalled"), and the last orbit on the path (``U`` and its operators
+    ``ops``), whose Floquet multipliers the caller adds as evidence
+    (:meth:`with_multipliers`)."""
+
+    def __init__(self, head: str, advice: str, status: str, U: np.ndarray,
+                 ops: FourierProblem, evidence: str = "") -> None:
+        super().__init__(f"{head}.{evidence} {advice}", solver="homotopy", status=status)
+        self.head, self.advice, self.U, self.ops = head, advice, U, ops
+
+    def with_multipliers(self, mu: np.ndarray) -> OrbitAbsent:
+        """The same error with the leading multipliers of the last orbit in its message."""
+        if not mu.size:
+            return self
         evidence = (" Leading Floquet multipliers of the last orbit on the path: |mu| = "
                     + ", ".join(f"{abs(m):.4g}" for m in mu[:4]) + ".")
-        pair = [m for m in mu[:4] if abs(m) > 1 and abs(m.imag) > 1e-6 * abs(m)]
-        if pair:
+        if any(abs(m) > 1 and abs(m.imag) > 1e-6 * abs(m) for m in mu[:4]):
             evidence += (" A complex pair is outside the unit circle: past a Neimark-Sacker "
                          "point the response is quasi-periodic (oil whirl), and the "
                          "synchronous orbit, where it exists, is unstable.")
+        return OrbitAbsent(self.head, self.advice, str(self.status), self.U, self.ops,
+                           evidence)
+
+
+def _absence(ops: FourierProblem, U: np.ndarray, lam: float, eps: np.ndarray,
+             limit: Limit | None, t: np.ndarray) -> OrbitAbsent:
+    """The error for a homotopy that did not reach the full unbalance."""
+    where = f"at {ops.system.speed:g} rad/s"
     ecc = ""
     if limit is not None and eps.size:
         j = int(np.argmax(eps))
         ecc = f" (largest eccentricity ratio reached: {eps[j]:.4f} at bearing {j})"
         if eps[j] >= WALL and lam >= 0.0:
-            return ConvergenceError(
+            return OrbitAbsent(
                 f"no periodic orbit inside the bore {where}: following the orbit from the "
                 f"static equilibrium, bearing {j}'s journal reaches its wall (eccentricity "
-                f"ratio {eps[j]:.4f}) at {100 * lam:.1f} % of the unbalance.{evidence} Reduce "
-                "the unbalance, or check the clearance and the load",
-                solver="homotopy", status="wall")
+                f"ratio {eps[j]:.4f}) at {100 * lam:.1f} % of the unbalance",
+                "Reduce the unbalance, or check the clearance and the load", "wall", U, ops)
     if lam < 0.0 or t[-1] < 0:
-        return ConvergenceError(
+        return OrbitAbsent(
             f"no synchronous orbit connected to the static equilibrium {where}: the family "
-            f"of orbits over the unbalance turns back at {100 * lam:.1f} % of it{ecc}.{evidence}"
-            " The orbit at full unbalance, if any, lies on another branch: follow it in speed "
+            f"of orbits over the unbalance turns back at {100 * lam:.1f} % of it{ecc}",
+            "The orbit at full unbalance, if any, lies on another branch: follow it in speed "
             "with rc.continuation from a speed where it converges, and use its orbit as "
-            "periodic_orbit(..., guess=...)", solver="homotopy", status="turned back")
-    return ConvergenceError(
+            "periodic_orbit(..., guess=...)", "turned back", U, ops)
+    return OrbitAbsent(
         f"the periodic orbit {where} could not be followed beyond {100 * lam:.1f} % of the "
-        f"unbalance from the static equilibrium{ecc}.{evidence} Try more harmonics, "
-        "method='collocation', or a guess from a neighbouring speed",
-        solver="homotopy", status="stalled")
+        f"unbalance from the static equilibrium{ecc}",
+        "Try more harmonics, method='collocation', or a guess from a neighbouring speed",
+        "stalled", U, ops)
 
 
-def _last_multipliers(ops: FourierOperators, U: np.ndarray) -> np.ndarray:
-    """Floquet multipliers of the orbit at U (evidence for an error message; empty if they
-    cannot be computed there)."""
-    from . import FLOQUET, _journal_coefficients, floquet_multipliers
-    from .collocation import CollocationScheme
-
-    try:
-        scheme = CollocationScheme(FLOQUET.intervals * ops.k, FLOQUET.degree, FLOQUET.points)
-        mu: np.ndarray = floquet_multipliers(ops.system, 2 * np.pi / ops.w0,
-                                             _journal_coefficients(U), scheme)
-    except Exception:  # evidence only: an error here must not hide the real one
-        return np.zeros(0, complex)
-    return mu if np.all(np.isfinite(mu)) else np.zeros(0, complex)
-
-
-def solve_robust(ops: FourierOperators, U0: np.ndarray | None, tol: float, max_iter: int,
+def solve_robust(ops: FourierProblem, U0: np.ndarray | None, tol: float, max_iter: int,
                  limit: Limit | None, grow_above: float | None, out: Outcome
                  ) -> tuple[np.ndarray | None, np.ndarray]:
     """Damped Newton from ``U0`` (default the linear response, scaled into the bore if it

@@ -14,7 +14,7 @@ import pytest
 import rotorcas as rc
 from rotorcas.errors import ConvergenceError, ModelError
 from rotorcas.periodic import fourier, robust
-from rotorcas.periodic.fourier import _journal_limit
+from rotorcas.periodic.bore import journal_limit
 
 PROBLEMS = pathlib.Path(__file__).parents[2] / "problems"
 JOURNAL = 0.2205
@@ -43,7 +43,7 @@ def test_fourier_converges_where_it_failed_and_collocation_agrees(unbalance, mis
     assert orb.info["harmonic_tail"] <= 1e-7
     # the orbit stays inside the bore at every instant
     U = (orb.q(np.linspace(0, orb.period, 1000)) @ orb.system.E.T).T
-    assert np.all(_journal_limit(orb.system).eccentricity(U) < 1.0)
+    assert np.all(journal_limit(orb.system).eccentricity(U) < 1.0)
     # piecewise-polynomial collocation (40 intervals of degree 4: an error of order
     # (h w)^8 ~ 1e-8 of the orbit) solves its own equations to the same orbit
     col = rc.periodic_orbit(rotor, speed=speed, method="collocation", floquet=False)
@@ -80,7 +80,7 @@ def test_first_iterate_outside_the_bore_is_scaled_into_it():
 def test_homotopy_reaches_the_orbit_of_the_direct_solve():
     system = rc.periodic_orbit(_paper(), speed=645.0, floquet=False, harmonics=62).system
     ops = fourier.FourierOperators(system, 1, 62)
-    limit = _journal_limit(system)
+    limit = journal_limit(system)
     out = robust.Outcome()
     U_h = robust.unbalance_homotopy(ops, 1e-10, limit, out)
     assert out.path.startswith("unbalance homotopy")

@@ -1,0 +1,70 @@
+"""What keeps a periodic solve inside its domain: the journals' bores, and the size of an
+orbit's harmonic tail.
+
+Shared by the Fourier, collocation, homotopy and continuation solvers, below all of them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..dynamics.journal import JournalParameters
+from ..dynamics.system import DynamicSystem
+from ..equilibrium.common import step_to_boundary
+
+__all__ = ["Limit", "harmonic_amplitudes", "harmonic_tail", "journal_limit"]
+
+
+@dataclass(frozen=True)
+class Limit:
+    """Static journal positions s0 (2 nb,) and the clearances (nb,) that bound the film
+    iterates; ``None`` in place of a Limit for models without a bore (quadratic forces).
+
+    Examples
+    --------
+    >>> lim = Limit(np.array([0.0, -0.5e-5]), np.array([1e-5]))
+    >>> float(lim.eccentricity(np.array([[0.0], [0.0]]))[0])
+    0.5
+    >>> round(lim.step(np.zeros((2, 1)), np.array([[0.0], [-1e-5]])), 12)  # 90 % of the way
+    0.45
+    """
+
+    s0: np.ndarray
+    clearance: np.ndarray
+
+    def eccentricity(self, U: np.ndarray) -> np.ndarray:
+        """Largest eccentricity ratio of each journal over the samples U (2 nb, N)."""
+        P = (self.s0[:, None] + U).reshape(self.clearance.size, 2, -1)
+        return np.hypot(P[:, 0], P[:, 1]).max(axis=1) / self.clearance
+
+    def step(self, U: np.ndarray, dU: np.ndarray, fraction: float = 0.9) -> float:
+        """Largest alpha in (0, 1] keeping every sample within ``fraction`` of its remaining
+        distance to the bore (see :func:`~rotorcas.equilibrium.common.step_to_boundary`)."""
+        return step_to_boundary(self.s0[:, None] + U, dU, self.clearance, fraction)
+
+
+def journal_limit(system: DynamicSystem) -> Limit | None:
+    """Static journal positions and clearances, for keeping film iterates inside the bore
+    (None unless the film model is used on an assembled rotor)."""
+    if system.nonlinearity != "film" or system.model is None:
+        return None
+    s0 = JournalParameters.positions(system.p)
+    clear = np.array([brg.clearance for _, _, brg in system.model.bearings])
+    return Limit(s0, clear)
+
+
+def harmonic_amplitudes(U: np.ndarray) -> np.ndarray:
+    """Largest amplitude over the journals of harmonics 1..H of the samples U (2nb, 2H+1),
+    as two-sided coefficients."""
+    N = U.shape[1]
+    coef = (np.fft.fft(U, axis=1) / N)[:, 1 : (N - 1) // 2 + 1]
+    return np.abs(coef).max(axis=0) if coef.shape[0] else np.zeros(coef.shape[1])
+
+
+def harmonic_tail(amp: np.ndarray) -> float:
+    """The upper half of the harmonic amplitudes ``amp`` relative to the largest."""
+    if not amp.size:
+        return 0.0
+    return float(amp[amp.size // 2 :].max() / max(amp.max(), 1e-300))
