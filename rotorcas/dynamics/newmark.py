@@ -310,12 +310,19 @@ def _redo(test: NewtonTest, levels: list[int], level: int, block: Block, x_prev:
     system, n = test.system, test.n
     last = system.eccentricity(x[:n])
     then = "" if last is None else f", {last.max():.4g} at the last iterate"
+    before = system.eccentricity(x_prev[:n])
+    if system.nonlinearity != "film" and before is not None and before.max() >= 1.0:
+        # a Taylor model of the film followed the journal out of its bore: no answer there
+        fix = (f"the {system.nonlinearity!r} model (a Taylor expansion of the film about "
+               "the equilibrium) does not hold this far from it and has no bore to stop the "
+               "journal: use nonlinearity='film', or reduce the unbalance")
+    else:
+        fix = f"raise newton_iterations (the cap, now {levels[-1]}) or reduce dt"
     raise ConvergenceError(
         f"Newmark's Newton loop did not converge at t={t[pos + 1]:.6g} s within "
         f"{levels[-1]} iterations (last correction {corr[-1]:.3g} m against a tolerance of "
         f"{tol:.3g} m; at t={t[pos]:.6g} s {system.journal_report(x_prev[:n])}{then}); "
-        f"raise newton_iterations (the cap, now {levels[-1]}) or reduce dt",
-        solver="newmark", status="newton not converged",
+        f"{fix}", solver="newmark", status="newton not converged",
     )
 
 

@@ -1,6 +1,7 @@
 """A transient that leaves a bore says where and when; a linear start outside a bore is
 scaled into it and says so (issue 22)."""
 
+import dataclasses
 import re
 from pathlib import Path
 
@@ -77,3 +78,18 @@ def test_a_linear_start_inside_the_bores_is_not_scaled():
     sim = rc.simulate(rotor, 500.0, t_end=10 * 5e-5, dt=5e-5, x0="linear", revolutions=1)
     assert sim.info["x0"] == "linear" and "x0_scale" not in sim.info
     assert sim.info["x0_eccentricity"] < 1.0
+
+
+def test_a_taylor_model_outside_its_bore_says_to_use_the_film():
+    # the paper's rotor at ten times its unbalance, 320 rad/s: the quadratic model (the
+    # default) follows the journal past its clearance, where it has no answer; the film
+    # model keeps it inside and runs
+    rotor = rc.load_problem(Path(__file__).parents[2] / "problems" / "sarkar2010.toml").rotor
+    rotor = dataclasses.replace(rotor, unbalances=tuple(
+        dataclasses.replace(u, me=10 * u.me) for u in rotor.unbalances))
+    T = 2 * np.pi / 320.4
+    with pytest.raises(rc.ConvergenceError, match="nonlinearity='film'") as err:
+        rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100)
+    assert "outside the bore" in str(err.value)
+    sim = rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100, nonlinearity="film")
+    assert np.all(np.isfinite(sim.q))
