@@ -167,7 +167,9 @@ class _Tracker:
     def d_speed(self, U: np.ndarray, w: float, R: np.ndarray) -> np.ndarray:
         """dR/dspeed by a forward difference of the whole speed dependence."""
         h = 1e-6 * max(abs(w), 1.0)
-        return (self.residual(U, w + h)[0] - R) / h
+        self.evaluations += 1
+        ops = FourierOperators(self.family(w + h), self.k, self.H)
+        return (ops.residual_only(U) - R) / h
 
     def _extended(self, J: np.ndarray, Jw: np.ndarray, row: np.ndarray) -> np.ndarray:
         return np.vstack([np.hstack([J, (Jw * self.w_ref / self.u_ref)[:, None]]), row[None]])
@@ -252,7 +254,7 @@ class _Tracker:
                                    solver="continuation", status="corrector")
         zc, J, ops, _ = res
         Uc, wc = self.unscaled(zc)
-        return zc, self.tangent(J, self.d_speed(Uc, wc, ops.residual(Uc)[0]), t), ops
+        return zc, self.tangent(J, self.d_speed(Uc, wc, ops.residual_only(Uc)), t), ops
 
 
 #: the monitoring scheme along a branch: moduli good to ~1e-4; close to the unit circle,
@@ -454,7 +456,7 @@ def continuation(
             if changed is not None:
                 z, t, J, ops = changed
                 U = tr.unscaled(z)[0]
-        Jw = tr.d_speed(U, w, ops.residual(U)[0])
+        Jw = tr.d_speed(U, w, ops.residual_only(U))
         t = tr.tangent(J, Jw, t)
         z, t = tr.rescale(z, t, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size))
         pts_z.append(z)

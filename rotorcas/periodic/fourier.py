@@ -115,11 +115,8 @@ class FourierOperators:
     def residual(self, U: np.ndarray, load: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
         """R(U) (vec, sample-major) and dR/dU, with the unbalance scaled by ``load`` (the
         homotopy parameter of :mod:`rotorcas.periodic.robust`; 1 is the rotor's own)."""
-        V = U @ self.Dt.T
-        F, Ju, Jv = evaluate(self.kernel, U, V, self.system.p)
-        self._last = (U.copy(), F, Ju, Jv)
+        R, _, Ju, Jv = self._residual(U, load)
         nb2, N = self.nb2, self.N
-        R = U.T.ravel() - self.L @ F.T.ravel() - load * self.U_unb.T.ravel()
         # dF/dU: block diagonal in the displacements, and through U' = U Dt^T the velocity
         # Jacobians spread along the rows of Dt: block (j, l) = Ju_j delta_jl + Jv_j Dt[j, l].
         # L dF from that structure: N small products and one with Dt, not the dense
@@ -128,6 +125,16 @@ class FourierOperators:
         LdF = L3 @ Ju + (self.Dt.T @ (L3 @ Jv).reshape(N, -1)).reshape(N, N * nb2, nb2)
         J = np.eye(N * nb2) - LdF.transpose(1, 0, 2).reshape(N * nb2, N * nb2)
         return R, J
+
+    def residual_only(self, U: np.ndarray, load: float = 1.0) -> np.ndarray:
+        """R(U) without its Jacobian (whose assembly costs more than the residual)."""
+        return self._residual(U, load)[0]
+
+    def _residual(self, U: np.ndarray, load: float) -> tuple[np.ndarray, ...]:
+        V = U @ self.Dt.T
+        F, Ju, Jv = evaluate(self.kernel, U, V, self.system.p)
+        self._last = (U.copy(), F, Ju, Jv)
+        return U.T.ravel() - self.L @ F.T.ravel() - load * self.U_unb.T.ravel(), F, Ju, Jv
 
     def _evaluated(self, U: np.ndarray) -> tuple[np.ndarray, ...]:
         """(F, Ju, Jv) at the samples U: the last residual's if it was evaluated there."""
