@@ -58,15 +58,20 @@ def test_orbit_near_resonance_is_where_the_transient_settles():
     rotor = _paper()
     orb = rc.periodic_orbit(rotor, speed=speed)
     T = 2 * np.pi / speed
-    # the leading multiplier is 0.945 per revolution: after 300 revolutions the start has
-    # decayed to 5e-8; 200 steps a revolution leave a Newmark period error of
-    # (2 pi / 200)^2 / 12 = 8e-5, which the resonance (amplification about 40 here) turns
-    # into a few 1e-3 of the amplitude
-    sim = rc.simulate(rotor, speed=speed, t_end=300 * T, dt=T / 200, method="newmark",
-                      nonlinearity="film", newton_iterations=12)
+    # the leading multiplier is 0.945 per revolution: after 250 revolutions the start has
+    # decayed to 7e-7.  Newmark's error is second order in dt, and near resonance it is a
+    # few 1e-3 of the amplitude at 200 steps a revolution, so the transient is extrapolated
+    # from 100 and 200 steps a revolution (Richardson): what remains is of fourth order,
+    # about the square of the difference (1e-5), and the settling error
+    amp = {}
+    for steps in (100, 200):
+        sim = rc.simulate(rotor, speed=speed, t_end=250 * T, dt=T / steps,
+                          method="newmark", nonlinearity="film", newton_iterations=12)
+        amp[steps] = sim.harmonics(JOURNAL, n=1, revolutions=10).amplitude[0]
+    extrapolated = amp[200] + (amp[200] - amp[100]) / 3
     a = orb.harmonics(JOURNAL, n=1).amplitude[0]
-    b = sim.harmonics(JOURNAL, n=1, revolutions=10).amplitude[0]
-    np.testing.assert_allclose(b, a, rtol=1e-2)
+    assert np.abs(amp[200] - a).max() > 1e-3 * a.max()  # the raw transient is that far off
+    np.testing.assert_allclose(extrapolated, a, rtol=5e-4)
 
 
 def test_first_iterate_outside_the_bore_is_scaled_into_it():
