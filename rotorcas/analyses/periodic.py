@@ -8,7 +8,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..dynamics import NONLINEARITIES
-from ..periodic import METHODS, PeriodicOrbit, periodic_orbit
+from ..periodic.steady import METHODS, PeriodicOrbit, periodic_orbit
 from ..results import Presenter, register_presenter
 from ._base import SPEED, Analysis, Context, Options, option
 from ._common import harmonic_lines, harmonic_rows, stations

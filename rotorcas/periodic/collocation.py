@@ -32,8 +32,17 @@ from ..errors import ConvergenceError, ModelError
 from .bore import journal_limit
 from .first_order import FirstOrder, evaluate, force_kernel
 
-__all__ = ["POINTS", "CollocationScheme", "IntervalMaps", "IntervalOperators", "butcher",
-           "condensed_jacobians", "solve_collocation", "stage_blocks"]
+__all__ = [
+    "POINTS",
+    "CollocationScheme",
+    "IntervalMaps",
+    "IntervalOperators",
+    "butcher",
+    "butcher_nodes",
+    "condensed_jacobians",
+    "solve_collocation",
+    "stage_blocks",
+]
 
 POINTS = ("radau", "legendre")
 
@@ -394,3 +403,8 @@ def _cyclic_step(ops: IntervalOperators, Jf: np.ndarray, r: np.ndarray) -> np.nd
     for k in range(N - 1):
         dx[k + 1] = G_all[k] @ dx[k] + r[k]
     return dx
+
+
+def butcher_nodes(scheme: CollocationScheme) -> np.ndarray:
+    """The collocation nodes c (in (0, 1]) of one interval of ``scheme``."""
+    return _butcher(int(scheme.degree), scheme.points)[0]

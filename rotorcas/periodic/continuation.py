@@ -268,11 +268,11 @@ _Warm = dict[str, dict[str, np.ndarray]]
 
 def _floquet(ops: FourierOperators, U: np.ndarray, accurate: bool = False,
              warm: _Warm | None = None) -> np.ndarray:
-    from . import FLOQUET, _journal_coefficients, floquet_multipliers
     from .collocation import CollocationScheme
+    from .multipliers import FLOQUET, floquet_multipliers, journal_coefficients
 
     period = 2 * np.pi / ops.w0
-    coef = _journal_coefficients(U)
+    coef = journal_coefficients(U)
     samples = ops.jacobian_samples(U)  # interpolated to the collocation points if smooth
     if not accurate:
         cheap = CollocationScheme(MONITOR[0] * ops.k, MONITOR[1], "radau")
@@ -405,7 +405,7 @@ def continuation(
                          f"{fmt(step)}")
     ds_max = (step if step is not None else w_ref / 50) / w_ref
 
-    from . import max_harmonics, periodic_orbit
+    from .steady import max_harmonics, periodic_orbit
 
     first = periodic_orbit(family(lo), period_multiple=k, harmonics=harmonics,
                            harmonic_tol=harmonic_tol, floquet=False, tol=tol)

@@ -17,15 +17,11 @@ import pytest
 
 import rotorcas as rc
 from rotorcas.dynamics import dynamic_system
-from rotorcas.periodic import (
-    FLOQUET,
-    CollocationScheme,
-    _journal_states,
-    floquet_multipliers,
-)
+from rotorcas.periodic import FLOQUET, CollocationScheme, floquet_multipliers
 from rotorcas.periodic.collocation import IntervalOperators, butcher
 from rotorcas.periodic.first_order import journal_jacobians
 from rotorcas.periodic.monodromy import RadauMonodromy
+from rotorcas.periodic.multipliers import journal_states
 
 from .conftest import PROBLEMS
 
@@ -92,7 +88,7 @@ def test_default_floquet_multipliers_match_the_first_order_operators(paper_rotor
     system = orb.system
     coef = (orb.coefficients @ system.E.T).T
     ops = IntervalOperators(system, orb.period, FLOQUET)
-    Y = _journal_states(coef, system.speed, ops.tau)
+    Y = journal_states(coef, system.speed, ops.tau)
     Jf = journal_jacobians(system, Y, ops.N, ops.d)
     mu_first = np.linalg.eigvals(ops.monodromy(Jf))
     mu_first = mu_first[np.argsort(-np.abs(mu_first))]
@@ -107,7 +103,7 @@ def test_default_floquet_multipliers_match_the_first_order_operators(paper_rotor
                                          ("jeffcott", 809.0)])
 def test_jacobians_interpolated_from_the_fourier_samples_give_the_same_multipliers(name,
                                                                                    speed):
-    from rotorcas.periodic import _interpolated_jacobians
+    from rotorcas.periodic.multipliers import interpolated_jacobians
 
     rotor = rc.load_problem(PROBLEMS / f"{name}.toml").rotor
     orb = rc.periodic_orbit(rotor, speed=speed)  # the default: interpolated where smooth
@@ -121,7 +117,7 @@ def test_jacobians_interpolated_from_the_fourier_samples_give_the_same_multiplie
     Ys = np.hstack([orb.q(t) @ system.E.T, orb.qdot(t) @ system.E.T])
     samples = journal_jacobians(system, Ys, t.size, 1)[:, 0]
     ops = RadauMonodromy(system, orb.period, FLOQUET)
-    got = _interpolated_jacobians(samples, system.speed, ops.tau, FLOQUET)
+    got = interpolated_jacobians(samples, system.speed, ops.tau, FLOQUET)
     Y = np.hstack([orb.q(ops.tau) @ system.E.T, orb.qdot(ops.tau) @ system.E.T])
     ref = journal_jacobians(system, Y, ops.N, ops.d)
     assert got is not None
@@ -129,7 +125,7 @@ def test_jacobians_interpolated_from_the_fourier_samples_give_the_same_multiplie
 
 
 def test_jacobian_samples_that_have_not_decayed_are_not_interpolated():
-    from rotorcas.periodic import _interpolated_jacobians
+    from rotorcas.periodic.multipliers import interpolated_jacobians
 
     t = np.arange(25) / 25
     samples = np.zeros((25, 2, 4))
@@ -137,9 +133,9 @@ def test_jacobian_samples_that_have_not_decayed_are_not_interpolated():
     scheme = CollocationScheme(16, 6, "radau")
     for m in (8, 9, 12):  # 1e-9 anywhere in the upper third (H = 12: harmonics 8 to 12)
         samples[:, 0, 0] = 1.0 + 1e-9 * np.cos(2 * np.pi * m * t)
-        assert _interpolated_jacobians(samples, 2 * np.pi, tau, scheme) is None
+        assert interpolated_jacobians(samples, 2 * np.pi, tau, scheme) is None
     samples[:, 0, 0] = 1.0 + 1e-3 * np.cos(2 * np.pi * 3 * t)  # decayed: interpolated exactly
-    got = _interpolated_jacobians(samples, 2 * np.pi, tau, scheme)
+    got = interpolated_jacobians(samples, 2 * np.pi, tau, scheme)
     np.testing.assert_allclose(got.reshape(96, 2, 4)[:, 0, 0],
                                1.0 + 1e-3 * np.cos(2 * np.pi * 3 * tau), rtol=0, atol=1e-15)
 

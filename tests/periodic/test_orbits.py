@@ -187,8 +187,7 @@ def test_early_harmonic_growth_agrees_with_converging_every_count(paper_rotor, m
                                                                    speed):
     """The Newton at a harmonic count that surely needs more harmonics stops early; the
     orbit and multipliers are those of converging at every count."""
-    import rotorcas.periodic as periodic
-    from rotorcas.periodic import fourier
+    from rotorcas.periodic import fourier, steady
 
     early = []
 
@@ -197,10 +196,10 @@ def test_early_harmonic_growth_agrees_with_converging_every_count(paper_rotor, m
         early.append(out[0] is None)
         return out
 
-    monkeypatch.setattr(periodic, "solve_fourier", spy)
+    monkeypatch.setattr(steady, "solve_fourier", spy)
     fast = rc.periodic_orbit(paper_rotor, speed=speed)
     assert any(early) and not early[-1]  # the fast path was taken, and ended converged
-    monkeypatch.setattr(periodic, "EARLY_GROWTH", False)
+    monkeypatch.setattr(steady, "EARLY_GROWTH", False)
     early.clear()
     ref = rc.periodic_orbit(paper_rotor, speed=speed)
     assert not any(early)

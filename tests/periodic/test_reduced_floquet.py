@@ -153,15 +153,16 @@ def test_legendre_points_take_the_full_route(train_orbit):
 
 
 def test_the_sparse_monodromy_products_with_and_without_the_formed_blocks_agree(train_orbit):
-    from rotorcas.periodic import FLOQUET, _butcher_nodes, _journal_states
+    from rotorcas.periodic.collocation import butcher_nodes
     from rotorcas.periodic.first_order import journal_jacobians
     from rotorcas.periodic.floquet import SparseMonodromy
+    from rotorcas.periodic.multipliers import FLOQUET, journal_states
 
     orb = train_orbit
     h = orb.period / FLOQUET.intervals
-    c = _butcher_nodes(FLOQUET)
+    c = butcher_nodes(FLOQUET)
     tau = (h * np.arange(FLOQUET.intervals)[:, None] + c[None, :] * h).ravel()
-    Y = _journal_states(_coef(orb), 2 * np.pi / orb.period, tau)
+    Y = journal_states(_coef(orb), 2 * np.pi / orb.period, tau)
     op = SparseMonodromy(orb.system, orb.period, FLOQUET,
                          journal_jacobians(orb.system, Y, FLOQUET.intervals, c.size))
     x = np.random.default_rng(3).standard_normal((2 * orb.system.n, 2))
