@@ -29,7 +29,7 @@ def test_every_example_is_tested():
               "fig6_model", "fig7_journal_position", "fig8_orbit_spectrum", "fig9_evolution",
               "periodic_vs_transient", "harmonics_growth", "identify_misalignment",
               "unbalance_response", "finite_bearing"}
-    # the last three are tested in tests/identify, tests/response and tests/bearings
+    # the last three are tested in tests/identification, tests/response and tests/bearings
     assert names == tested
 
 
