@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,15 +10,6 @@ import pytest
 import rotorcas as rc
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
-
-def load(name):
-    if str(EXAMPLES) not in sys.path:
-        sys.path.insert(0, str(EXAMPLES))
-    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def test_every_example_is_tested():
@@ -33,8 +22,8 @@ def test_every_example_is_tested():
     assert names == tested
 
 
-def test_campbell_demo(tmp_path):
-    mod = load("campbell_demo")
+def test_campbell_demo(tmp_path, load_example):
+    mod = load_example("campbell_demo")
     for c in mod.camp.critical_speeds:  # a critical speed is where a branch meets 1X
         m = rc.modal(mod.rotor, c.speed)
         assert np.min(np.abs(m.frequencies - c.speed)) < 1e-6 * c.speed
@@ -42,15 +31,15 @@ def test_campbell_demo(tmp_path):
     assert (tmp_path / "campbell.png").stat().st_size > 10_000
 
 
-def test_fig6_model(tmp_path):
-    mod = load("fig6_model")
+def test_fig6_model(tmp_path, load_example):
+    mod = load_example("fig6_model")
     # 11 nodes x 4 DOFs; clamped (4) + pinned (2) + the coupling tie (4) constraints
     assert mod.N_DOFS == 44 and mod.N_FREE == 44 - 4 - 2 - 4
     assert mod.main(tmp_path).stat().st_size > 10_000
 
 
-def test_fig7_journal_position(tmp_path):
-    mod = load("fig7_journal_position")
+def test_fig7_journal_position(tmp_path, load_example):
+    mod = load_example("fig7_journal_position")
     ref = rc.static(mod.problem.rotor, 500.0).bearings[0].eccentricity  # the file's 1 mm
     assert mod.eccentricity(500.0, 1e-3) == pytest.approx(ref, rel=1e-9)
     for w in mod.SPEEDS:
@@ -61,8 +50,8 @@ def test_fig7_journal_position(tmp_path):
     assert (tmp_path / "fig7_journal_position.csv").exists()
 
 
-def test_fig8_orbit_spectrum(tmp_path):
-    mod = load("fig8_orbit_spectrum")
+def test_fig8_orbit_spectrum(tmp_path, load_example):
+    mod = load_example("fig8_orbit_spectrum")
     # the paper's transient with the quadratic model against its periodic orbit
     orb = rc.periodic_orbit(mod.rotor, mod.SPEED, nonlinearity="quadratic",
                             equilibrium=mod.equilibrium, floquet=False)
@@ -73,20 +62,20 @@ def test_fig8_orbit_spectrum(tmp_path):
         assert p.stat().st_size > 10_000
 
 
-def test_fig9_evolution(tmp_path):
-    mod = load("fig9_evolution")
+def test_fig9_evolution(tmp_path, load_example):
+    mod = load_example("fig9_evolution")
     assert 0.2 < mod.SETTLED_AFTER < 1.8
     mod.main(tmp_path)
 
 
-def test_periodic_vs_transient(tmp_path):
-    mod = load("periodic_vs_transient")
+def test_periodic_vs_transient(tmp_path, load_example):
+    mod = load_example("periodic_vs_transient")
     assert mod.AGREEMENT < 5e-3
     mod.main(tmp_path)
 
 
-def test_harmonics_growth(tmp_path):
-    mod = load("harmonics_growth")
+def test_harmonics_growth(tmp_path, load_example):
+    mod = load_example("harmonics_growth")
     # one grid point again, by the other periodic method
     rotor = mod.problem.rotor
     rotor.misalign(0.03, parallel=(mod.MISALIGNMENTS[-1], 0.0))

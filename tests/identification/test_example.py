@@ -2,22 +2,11 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
-
-def test_identify_misalignment_example(tmp_path):
-    if str(EXAMPLES) not in sys.path:
-        sys.path.insert(0, str(EXAMPLES))
-    spec = importlib.util.spec_from_file_location("identify_misalignment",
-                                                  EXAMPLES / "identify_misalignment.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+def test_identify_misalignment_example(tmp_path, load_example):
+    mod = load_example("identify_misalignment")
     fit = mod.FIT
     truth = np.array([mod.TRUTH[n] for n in fit.names])
     assert fit.identifiability.identifiable

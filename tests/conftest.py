@@ -1,0 +1,49 @@
+"""Fixtures shared across the test folders: scripts outside the package (benchmarks/,
+examples/) loaded by their path, so that no test edits ``sys.path``."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+
+
+def _load(path: Path, name: str | None = None) -> ModuleType:
+    """The module at ``path``, executed (not registered in ``sys.modules``)."""
+    spec = importlib.util.spec_from_file_location(name or path.stem, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="session")
+def load_module() -> Callable[..., ModuleType]:
+    """``load_module(path, name=None)``: a helper file beside a test, loaded by its path."""
+    return _load
+
+
+@pytest.fixture(scope="session")
+def ross_reference() -> ModuleType:
+    """benchmarks/ross_reference.py: the ROSS comparison rotor (``spec``, ``rotorcas_rotor``)
+    and, with ROSS installed, ``ross_rotor`` and ``ross_response``."""
+    return _load(ROOT / "benchmarks" / "ross_reference.py")
+
+
+@pytest.fixture(scope="session")
+def _paper() -> ModuleType:
+    return _load(EXAMPLES / "_paper.py")
+
+
+@pytest.fixture
+def load_example(monkeypatch, _paper) -> Callable[[str], ModuleType]:
+    """``load_example(name)``: examples/<name>.py run as a module. The scripts import their
+    shared helper ``_paper`` as a sibling module: it is in ``sys.modules`` during the test."""
+    monkeypatch.setitem(sys.modules, "_paper", _paper)
+    return lambda name: _load(EXAMPLES / f"{name}.py")
