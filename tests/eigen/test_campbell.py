@@ -8,14 +8,6 @@ import rotorcas as rc
 E = 2.11e11
 
 
-def tip_disk_rotor(L=0.3, D=0.02, m=5.0, Ip=0.04, Id=0.02):
-    rotor = rc.Rotor(material=rc.Material(E=E, rho=1e-6, nu=0.3), beam="euler")
-    rotor.shaft([0.0, L], diameter=D)
-    rotor.support(0.0, "clamped")
-    rotor.disk(L, mass=m, Ip=Ip, Id=Id)
-    return rotor
-
-
 def synchronous_critical_speeds(L=0.3, D=0.02, m=5.0, Ip=0.04, Id=0.02):
     """w = Omega in det([[k11 - m w^2, k12], [k12, k22 - (Id -/+ Ip) w^2]]) = 0."""
     EI = E * np.pi * D**4 / 64
@@ -28,8 +20,8 @@ def synchronous_critical_speeds(L=0.3, D=0.02, m=5.0, Ip=0.04, Id=0.02):
     return out
 
 
-def test_campbell_critical_speeds_of_a_gyroscopic_disk():
-    rotor = tip_disk_rotor()
+def test_campbell_critical_speeds_of_a_gyroscopic_disk(helpers):
+    rotor = helpers.tip_disk_rotor()
     ref = synchronous_critical_speeds()
     camp = rc.campbell(rotor, np.linspace(0.0, 3000.0, 31), n_modes=4)
     assert camp.frequencies.shape == (31, 4)
@@ -45,9 +37,9 @@ def test_campbell_critical_speeds_of_a_gyroscopic_disk():
         assert min(abs(np.array(got) - s)) / s < 1e-8
 
 
-def test_campbell_tracks_branches_through_a_crossing():
+def test_campbell_tracks_branches_through_a_crossing(helpers):
     """Branches keep their whirl sense over speed even where they cross."""
-    camp = rc.campbell(tip_disk_rotor(), np.linspace(100.0, 3000.0, 30), n_modes=4)
+    camp = rc.campbell(helpers.tip_disk_rotor(), np.linspace(100.0, 3000.0, 30), n_modes=4)
     for j in range(4):
         assert len(set(camp.whirl[:, j])) == 1
     fw = camp.whirl[0] == "forward"
@@ -55,6 +47,6 @@ def test_campbell_tracks_branches_through_a_crossing():
     assert np.all(np.diff(camp.frequencies[:, ~fw], axis=0) <= 1e-9)
 
 
-def test_campbell_rejects_bad_speeds():
+def test_campbell_rejects_bad_speeds(helpers):
     with pytest.raises(rc.ModelError, match="increasing"):
-        rc.campbell(tip_disk_rotor(), [100.0, 50.0])
+        rc.campbell(helpers.tip_disk_rotor(), [100.0, 50.0])

@@ -3,7 +3,6 @@ with the full decomposition at every speed the root finder visits (the method it
 kept as ``_campbell(..., refine=False)``), and the iteration refuses roots it cannot resolve.
 """
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,27 +15,22 @@ from rotorcas.eigen.modes import linear_system
 from rotorcas.eigen.refine import bandwidth, refine_root
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from ross_reference import rotorcas_rotor, spec  # noqa: E402
-from test_campbell import tip_disk_rotor  # noqa: E402
-from test_campbell_stability import cross_coupled  # noqa: E402
 
 W26 = np.linspace(0.0, 1000.0, 26)
 
 
 def _cases():
-    # (name, rotor, speeds, n_modes, every root between grid speeds by inverse iteration)
-    yield "ross 6", lambda: rotorcas_rotor(spec(6)), W26, 6, True
-    yield "ross 24", lambda: rotorcas_rotor(spec(24)), W26, 6, True
-    yield "ross 48", lambda: rotorcas_rotor(spec(48)), W26, 6, True  # Arnoldi on the grid
-    yield "films", lambda: rc.load_problem(ROOT / "problems" / "jeffcott.toml").rotor, \
+    # (name, rotor from the helpers fixture, speeds, n_modes, every root between grid speeds
+    # by inverse iteration)
+    yield "ross 6", lambda h: h.rotorcas_rotor(h.spec(6)), W26, 6, True
+    yield "ross 24", lambda h: h.rotorcas_rotor(h.spec(24)), W26, 6, True
+    yield "ross 48", lambda h: h.rotorcas_rotor(h.spec(48)), W26, 6, True  # Arnoldi on the grid
+    yield "films", lambda h: rc.load_problem(ROOT / "problems" / "jeffcott.toml").rotor, \
         np.linspace(100.0, 1200.0, 23), 6, True
-    yield "gyroscopic disk", tip_disk_rotor, np.linspace(0.0, 3000.0, 31), 4, True
+    yield "gyroscopic disk", lambda h: h.tip_disk_rotor(), np.linspace(0.0, 3000.0, 31), 4, True
     # the slow whirl beside a stiff light part: inverse iteration cannot resolve it (its
     # steps creep ~1e-11 a step) and leaves every root to the full decomposition
-    yield "stiff light part", lambda: cross_coupled(1e5, True), np.linspace(0.0, 1000.0, 11), \
+    yield "stiff light part", lambda h: h.cross_coupled(1e5, True), np.linspace(0.0, 1000.0, 11), \
         2, False
 
 
@@ -46,10 +40,10 @@ CASES = list(_cases())
 @pytest.mark.parametrize("name, make, speeds, n_modes, iterated", CASES,
                          ids=[c[0] for c in CASES])
 def test_crossings_agree_with_a_full_decomposition_at_every_speed(name, make, speeds,
-                                                                   n_modes, iterated):
+                                                                   n_modes, iterated, helpers):
     stats: dict = {}
-    got = _campbell(make(), speeds, n_modes, 1.0, refine=True, stats=stats)
-    ref = _campbell(make(), speeds, n_modes, 1.0, refine=False)
+    got = _campbell(make(helpers), speeds, n_modes, 1.0, refine=True, stats=stats)
+    ref = _campbell(make(helpers), speeds, n_modes, 1.0, refine=False)
     if iterated:
         assert stats["iterated"] > 0 and stats["fallbacks"] == 0, stats
     else:
@@ -74,10 +68,10 @@ def test_crossings_agree_with_a_full_decomposition_at_every_speed(name, make, sp
 
 
 @pytest.mark.parametrize("n_elements, speed", [(6, 480.0), (24, 730.0), (48, 15.0)])
-def test_inverse_iteration_converges_to_the_inverse_form_roots(n_elements, speed):
+def test_inverse_iteration_converges_to_the_inverse_form_roots(n_elements, speed, helpers):
     """From the roots and vectors 20 rad/s away, every one of the 12 slowest roots of the
     benchmark rotor, against the full decomposition of the inverse first-order form."""
-    rotor = rotorcas_rotor(spec(n_elements))
+    rotor = helpers.rotorcas_rotor(helpers.spec(n_elements))
     _, M, D, K, _ = linear_system(rotor, speed - 20.0)
     lam0, v0 = rt._oscillatory(*rt._inverse(M, D, K)[:2])
     _, M, D, K, _ = linear_system(rotor, speed)
@@ -93,12 +87,12 @@ def test_inverse_iteration_converges_to_the_inverse_form_roots(n_elements, speed
             np.testing.assert_allclose(abs(np.vdot(v, found[1])), 1.0, atol=1e-10)
 
 
-def test_inverse_iteration_refuses_the_unresolved_slow_whirl_beside_a_stiff_part():
+def test_inverse_iteration_refuses_the_unresolved_slow_whirl_beside_a_stiff_part(helpers):
     """Its Newton steps creep one way instead of settling: no root rather than one ~1e-6
     off (as far off as the inverse form's own root is there, by an extended-precision
     residual)."""
     for q in (1e5, 3e4):
-        _, M, D, K, _ = linear_system(cross_coupled(q, True), 0.0)
+        _, M, D, K, _ = linear_system(helpers.cross_coupled(q, True), 0.0)
         lam, vec = rt._oscillatory(*rt._inverse(M, D, K)[:2])
         for k in range(2):
             assert refine_root(M, D, K, lam[k] * (1 + 1e-6), vec[:, k]) is None

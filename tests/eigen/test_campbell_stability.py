@@ -11,33 +11,14 @@ import rotorcas as rc
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def cross_coupled(q=1e5, stiff=True, k=3.6e6, c=100.0, m=10.0):
-    """A disk on a spring-damper with cross-coupled stiffness q (a destabilising tangential
-    force for forward whirl), a light stub, and optionally a very stiff, light part whose
-    natural frequency is ~1e7 rad/s and whose |lambda| reaches ~5e13."""
-    r = rc.Rotor(material=rc.Material(E=2.11e11, rho=1e-6, nu=0.3), beam="euler")
-    r.shaft([0.0, 0.05], diameter=0.05)
-    if stiff:
-        r.shaft([0.05, 0.052, 0.054], diameter=0.03,
-                material=rc.Material(E=2e15, rho=1e-2, nu=0.3))
-    r.disk(0.0, mass=m, Ip=0.0, Id=0.0)
-    r.spring(0.0, kyy=k, kzz=k, kyz=q, kzy=-q, cyy=c, czz=c, k_rot=1e4)
-    return r
-
-
-def closed_form(q, k=3.6e6, c=100.0, m=10.0):
-    """Roots of m s^2 + c s + k +- i q = 0 (the forward and backward circular whirls)."""
-    return np.concatenate([np.roots([m, c, k + 1j * q]), np.roots([m, c, k - 1j * q])])
-
-
 @pytest.mark.parametrize("stiff", [False, True])
-def test_a_slow_whirl_next_to_a_stiff_light_part_decides_the_stability(stiff):
+def test_a_slow_whirl_next_to_a_stiff_light_part_decides_the_stability(stiff, helpers):
     for q, verdict in ((1e5, False), (3e4, True)):  # threshold q = c w = 6e4
-        modes = rc.modal(cross_coupled(q, stiff), 0.0)
+        modes = rc.modal(helpers.cross_coupled(q, stiff), 0.0)
         if stiff:  # the old filter (Im > 1e-7 max|lambda|) would have thrown the whirl away
             assert np.abs(modes.all_eigenvalues).max() * 1e-7 > 1e3
         assert modes.stable is verdict
-        ref = closed_form(q)
+        ref = helpers.closed_form(q)
         ref = ref[ref.imag > 0]
         got = modes.eigenvalues[:2]
         np.testing.assert_allclose(np.sort(got.imag), np.sort(ref.imag), rtol=1e-5)

@@ -3,7 +3,6 @@ a journal's closed form, never wrong on random gyroscopic, circulatory rotors ag
 decomposition, and the verdicts of modal(n_modes=k) and campbell that it gives against the
 verdict on every eigenvalue."""
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,8 +15,6 @@ from rotorcas.eigen.modes import STABILITY_TOL, linear_band, linear_system
 from rotorcas.eigen.roots import _solve_all
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "benchmarks"))
-from ross_reference import rotorcas_rotor, spec  # noqa: E402
 
 
 def journal(q, c=10.0, k=1e4, m=1.0):
@@ -159,19 +156,19 @@ def test_modal_n_modes_on_the_industrial_train_has_the_full_verdict(speed):
         assert np.abs(full.all_eigenvalues - lam).min() < 1e-10 * abs(lam)
 
 
-def test_campbell_verdicts_from_arnoldi_equal_those_on_every_eigenvalue():
+def test_campbell_verdicts_from_arnoldi_equal_those_on_every_eigenvalue(helpers):
     """The 24-element ROSS reference rotor (100 DOFs, from ARNOLDI_FROM): the Campbell grid's
     verdicts equal modal's on every eigenvalue at each speed (both verdicts occur), and its
     branches equal those of the dense grid (ARNOLDI_FROM raised) to 1e-10."""
     speeds = np.linspace(0.0, 1000.0, 11)
-    rotor = rotorcas_rotor(spec(24))
+    rotor = helpers.rotorcas_rotor(helpers.spec(24))
     camp = rc.campbell(rotor, speeds, n_modes=6)
     ref = [rc.modal(rotor, s).stable for s in speeds]
     assert list(camp.stable) == ref and set(ref) == {True, False}
     old = cb.ARNOLDI_FROM
     try:
         cb.ARNOLDI_FROM = 10**6
-        dense = rc.campbell(rotorcas_rotor(spec(24)), speeds, n_modes=6)
+        dense = rc.campbell(helpers.rotorcas_rotor(helpers.spec(24)), speeds, n_modes=6)
     finally:
         cb.ARNOLDI_FROM = old
     np.testing.assert_allclose(camp.frequencies, dense.frequencies, rtol=1e-10)
@@ -180,14 +177,14 @@ def test_campbell_verdicts_from_arnoldi_equal_those_on_every_eigenvalue():
                                [c.speed for c in dense.critical_speeds], rtol=1e-10)
 
 
-def test_campbell_falls_back_to_every_eigenvalue_where_the_proof_fails():
+def test_campbell_falls_back_to_every_eigenvalue_where_the_proof_fails(helpers):
     """Undamped cross-coupled bearings: nothing outweighs the cross-coupling, the proof fails
     at every speed, and below 150 DOFs the grid decomposes in full for its verdict, which
     equals modal's."""
-    s = spec(24)
+    s = helpers.spec(24)
     for b in s["bearings"]:
         b.update(cxx=0.0, cyy=0.0, cxy=0.0, cyx=0.0)
-    rotor = rotorcas_rotor(s)
+    rotor = helpers.rotorcas_rotor(s)
     speeds = np.linspace(0.0, 1000.0, 5)
     _, M, D, K, _ = linear_system(rotor, 500.0)
     assert not faster_roots_cannot_grow(M, D, K, 1e5, STABILITY_TOL)

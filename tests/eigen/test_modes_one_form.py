@@ -1,7 +1,6 @@
 """Every root from one decomposition when the direct form would give none to the merge: the
 same roots, vectors and bounds, to the bit, as the two-form computation it replaces."""
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,26 +11,23 @@ from rotorcas.eigen import roots as rt
 from rotorcas.eigen.modes import STABILITY_TOL, linear_system
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from ross_reference import rotorcas_rotor, spec  # noqa: E402
-from test_campbell_stability import cross_coupled  # noqa: E402
 
 
 def _cases():
-    yield "ross 6", rotorcas_rotor(spec(6)), 500.0, True
-    yield "ross 24", rotorcas_rotor(spec(24)), 700.0, True
-    yield "stiff light part", cross_coupled(1e5, stiff=True), 0.0, True
-    yield "films", rc.load_problem(ROOT / "problems" / "jeffcott.toml").rotor, 800.0, True
+    # (name, rotor from the helpers fixture, speed, skipped)
+    yield "ross 6", lambda h: h.rotorcas_rotor(h.spec(6)), 500.0, True
+    yield "ross 24", lambda h: h.rotorcas_rotor(h.spec(24)), 700.0, True
+    yield "stiff light part", lambda h: h.cross_coupled(1e5, stiff=True), 0.0, True
+    yield "films", lambda h: rc.load_problem(ROOT / "problems" / "jeffcott.toml").rotor, 800.0, \
+        True
     # a whirl at 3e-3 rad/s: the direct form's bound is the smaller for the stiffest roots
-    yield "soft spring", cross_coupled(1e-5, stiff=False, k=1e-4, c=1e-4), 0.0, False
+    yield "soft spring", lambda h: h.cross_coupled(1e-5, stiff=False, k=1e-4, c=1e-4), 0.0, False
 
 
-@pytest.mark.parametrize("name, rotor, speed, skipped", list(_cases()),
+@pytest.mark.parametrize("name, make, speed, skipped", list(_cases()),
                          ids=[c[0] for c in _cases()])
-def test_one_decomposition_gives_the_two_form_roots(name, rotor, speed, skipped):
-    _, M, D, K, _ = linear_system(rotor, speed)
+def test_one_decomposition_gives_the_two_form_roots(name, make, speed, skipped, helpers):
+    _, M, D, K, _ = linear_system(make(helpers), speed)
     inverse = rt._inverse(M, D, K)
     A, bound = rt._first_order(M, D, K)
     assert rt._inverse_everywhere(inverse, A, bound) is skipped
@@ -57,15 +53,16 @@ def _isotropic(n_elements):
     return r
 
 
-@pytest.mark.parametrize("name, rotor, speed", [
-    ("ross 24", rotorcas_rotor(spec(24)), 700.0), ("ross 48", rotorcas_rotor(spec(48)), 0.0),
-    ("double roots", _isotropic(24), 0.0)], ids=["ross 24", "ross 48", "double roots"])
-def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, rotor, speed):
+@pytest.mark.parametrize("name, make, speed", [
+    ("ross 24", lambda h: h.rotorcas_rotor(h.spec(24)), 700.0),
+    ("ross 48", lambda h: h.rotorcas_rotor(h.spec(48)), 0.0),
+    ("double roots", lambda h: _isotropic(24), 0.0)], ids=["ross 24", "ross 48", "double roots"])
+def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, make, speed, helpers):
     """From VALUES_FROM DOFs the needed vectors come from inverse iteration after an
     eigenvalues-only decomposition: against the decomposition with vectors, the same roots
     (to 1e-11), bounds, verdict and vectors (|v^H v_ref| = 1 to 1e-10); with double roots
     (which inverse iteration cannot separate) the full decomposition itself."""
-    _, M, D, K, _ = linear_system(rotor, speed)
+    _, M, D, K, _ = linear_system(make(helpers), speed)
     assert M.shape[0] >= rt.VALUES_FROM
     need = 16
     ref = rt._solve_all(M, D, K, 0)
@@ -92,10 +89,10 @@ def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, rotor, speed)
 
 
 @pytest.mark.parametrize("speed", [0.0, 500.0, 1000.0])
-def test_arnoldi_lowest_modes_agree_with_the_dense_decomposition(speed):
+def test_arnoldi_lowest_modes_agree_with_the_dense_decomposition(speed, helpers):
     """From SPARSE_FROM DOFs modal(n_modes=k) takes the lowest modes from Arnoldi on the
     inverse form: the dense decomposition's roots to 1e-11 and their vectors."""
-    _, M, D, K, _ = linear_system(rotorcas_rotor(spec(48)), speed)
+    _, M, D, K, _ = linear_system(helpers.rotorcas_rotor(helpers.spec(48)), speed)
     got = rt._solve_sparse(M, D, K, 16)
     lam, vec = rt._oscillatory(*rt._solve_all(M, D, K, 0)[:2])
     np.testing.assert_allclose(got[0][:16], lam[:16], rtol=1e-11)
