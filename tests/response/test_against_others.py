@@ -51,18 +51,11 @@ def _reference():
     return json.loads((Path(__file__).parent / "data" / "ross_unbalance.json").read_text())
 
 
-def test_agrees_with_ross():
+def test_agrees_with_ross(ross_reference):
     """Numbers stored from ROSS 2.3's run_unbalance_response by benchmarks/ross_reference.py
     (the rotor, its conventions and the script are there): every node, Y and Z, complex."""
-    import sys
-
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    try:
-        from ross_reference import rotorcas_rotor
-    finally:
-        sys.path.pop(0)
     ref = _reference()
-    rotor = rotorcas_rotor(ref["spec"])
+    rotor = ross_reference.rotorcas_rotor(ref["spec"])
     speeds = np.array(ref["speeds_rad_s"])
     resp = rc.unbalance_response(rotor, speeds, probes=[(0.0, 0.0)])
     x = ref["spec"]["stations"]
@@ -73,17 +66,10 @@ def test_agrees_with_ross():
 
 
 @pytest.mark.skipif(importlib.util.find_spec("ross") is None, reason="ROSS not installed")
-def test_stored_ross_numbers_are_current():
-    import sys
-
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    try:
-        from ross_reference import ross_response, ross_rotor
-    finally:
-        sys.path.pop(0)
+def test_stored_ross_numbers_are_current(ross_reference):
     ref = _reference()
-    r = ross_rotor(ref["spec"])
-    resp = ross_response(r, ref["spec"], np.array(ref["speeds_rad_s"][:5]))
+    r = ross_reference.ross_rotor(ref["spec"])
+    resp = ross_reference.ross_response(r, ref["spec"], np.array(ref["speeds_rad_s"][:5]))
     v = ref["nodes"]["3"]
     np.testing.assert_allclose(resp.forced_resp[r.number_dof * 3][:5],
                                (np.array(v["x_re"]) + 1j * np.array(v["x_im"]))[:5], rtol=1e-12)
