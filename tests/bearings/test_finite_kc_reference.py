@@ -22,18 +22,12 @@ larger, Kxx, Kxy, Bxx within 1-11 %, and Kyx, Kyy, Byy (y horizontal, towards th
 from __future__ import annotations
 
 import math
-import sys
 from functools import cache
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import rotorcas as rc
-
-if str(Path(__file__).parent) not in sys.path:  # --import-mode=importlib does not add it
-    sys.path.insert(0, str(Path(__file__).parent))
-from reynolds_reference import reference_kc
 
 R, DELTA, ETA, SPEED = 0.01, 30e-6, 0.03, 500.0
 PSI = -1.0
@@ -60,7 +54,7 @@ def package_kc(brg, ld, eps):
     return co.K * DELTA / s, co.C * DELTA * SPEED / s
 
 
-def reference(ld, eps, grid):
+def reference(reference_kc, ld, eps, grid):
     r = reference_kc(ld, eps, PSI, *grid)
     return r["K"], r["C"]
 
@@ -76,19 +70,20 @@ def rel_err(a, b):
 
 
 @cache
-def reference_extrapolated(ld, eps):
+def reference_extrapolated(reference_kc, ld, eps):
     """Richardson value of the reference and its observed orders on 48x8 ... 384x64."""
-    vals = np.array([stack(reference(ld, eps, (48 * f, 8 * f))) for f in (1, 2, 4, 8)])
+    vals = np.array([stack(reference(reference_kc, ld, eps, (48 * f, 8 * f)))
+                     for f in (1, 2, 4, 8)])
     d = np.linalg.norm(np.diff(vals, axis=0), axis=1)
     return richardson(vals[-2], vals[-1]), np.log2(d[:-1] / d[1:])
 
 
 @pytest.mark.parametrize("ld", [0.5, 1.0])
-def test_reference_solver_is_second_order(ld):
+def test_reference_solver_is_second_order(ld, reference_kc):
     """The reference's observed order (norm of the change of all eight coefficients) is 2; its
     Richardson value moves by less than 1e-5 relative when the grid goes on to 768 x 128."""
     for eps in EPS:
-        _, orders = reference_extrapolated(ld, eps)
+        _, orders = reference_extrapolated(reference_kc, ld, eps)
         # measured over the eight cases: 1.81-2.06 (96/192/384, asserted) and 1.98-2.00 one
         # level finer (to 768 x 128); the widest, 2.12, is at L/D = 1, eps = 0.8
         np.testing.assert_allclose(orders[1:], 2.0, atol=0.15)
@@ -96,17 +91,18 @@ def test_reference_solver_is_second_order(ld):
     # 192x32 Richardson values agree to 2.6e-5 (L/D = 0.5) and 2.0e-5 (L/D = 1)
     quoted = {0.5: [1.02368, 1.11328, -2.87972, 3.55785, 1.52762, -0.52500, -1.12802, 7.17195],
               1.0: [2.24719, 2.98709, -6.34488, 6.94846, 4.03483, -0.41758, -3.05270, 17.72812]}
-    np.testing.assert_allclose(reference_extrapolated(ld, 0.6)[0], quoted[ld], atol=2e-5)
+    np.testing.assert_allclose(reference_extrapolated(reference_kc, ld, 0.6)[0], quoted[ld],
+                               atol=2e-5)
 
 
 @pytest.mark.parametrize("ld", [0.5, 1.0])
-def test_package_kc_agrees_with_reference(ld):
+def test_package_kc_agrees_with_reference(ld, reference_kc):
     """rc.FiniteBearing (gumbel) on 24x4, 48x8, 96x16: observed order 2; its Richardson value
     (48x8, 96x16) agrees with the reference's to 1.5e-3 relative and removes more than half
     of the 96x16 grid's error (both measured against the reference)."""
     grids = [(24, 4), (48, 8), (96, 16)]
     for eps in EPS:
-        ref, _ = reference_extrapolated(ld, eps)
+        ref, _ = reference_extrapolated(reference_kc, ld, eps)
         pk = np.array([stack(package_kc(finite(ld, g), ld, eps)) for g in grids])
         d = np.linalg.norm(np.diff(pk, axis=0), axis=1)
         # measured: 1.97-2.04 over the eight cases
@@ -121,10 +117,10 @@ def test_package_kc_agrees_with_reference(ld):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("ld", [0.5, 1.0])
-def test_package_kc_agrees_with_reference_fine(ld):
+def test_package_kc_agrees_with_reference_fine(ld, reference_kc):
     """The same on 96x16 and 192x32: the extrapolated values agree to 2e-4 relative."""
     for eps in EPS:
-        ref, _ = reference_extrapolated(ld, eps)
+        ref, _ = reference_extrapolated(reference_kc, ld, eps)
         pk = [stack(package_kc(finite(ld, g), ld, eps)) for g in ((96, 16), (192, 32))]
         # measured (L/D 0.5; 1): 4e-6, 1.0e-5, 2.6e-5, 8.9e-5; 3e-6, 8e-6, 2.0e-5, 7.3e-5
         assert rel_err(richardson(*pk), ref) < 2e-4
@@ -136,7 +132,7 @@ def short_kc(ld, eps):
     return stack(package_kc(brg, ld, eps))
 
 
-def test_short_limit_of_kc_is_ld_squared():
+def test_short_limit_of_kc_is_ld_squared(reference_kc):
     """As L/D -> 0 both solvers tend to the short bearing's closed-form K, C (eps = 0.6), the
     difference falling as (L/D)^2 (the neglected circumferential flow); grid errors are
     removed by Richardson extrapolation, both grids refined by 2 in both directions (the
@@ -148,7 +144,8 @@ def test_short_limit_of_kc_is_ld_squared():
     for ld in lds:
         s = short_kc(ld, eps)
         pk = richardson(*(stack(package_kc(finite(ld, g), ld, eps)) for g in ((60, 4), (120, 8))))
-        ref = richardson(*(stack(reference(ld, eps, g)) for g in ((192, 8), (384, 16))))
+        ref = richardson(*(stack(reference(reference_kc, ld, eps, g))
+                           for g in ((192, 8), (384, 16))))
         err_pk.append(rel_err(pk, s))
         err_ref.append(rel_err(ref, s))
         # the two routes agree far better than either agrees with the short bearing:
