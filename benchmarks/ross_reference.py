@@ -2,7 +2,7 @@
 
 Run ``python benchmarks/ross_reference.py`` (with ``pip install ross-rotordynamics==2.3.0
 "plotly<6"``) to regenerate tests/response/data/ross_unbalance.json, which
-tests/response/test_ross_reference.py compares with rotorcas (no ROSS needed there).
+tests/response/test_against_others.py compares with rotorcas (no ROSS needed there).
 
 Conventions matched: ROSS's lateral axes (x, y) are rotorcas's (Y, Z), its axial z is X, the
 spin is about the axial axis from the first lateral axis towards the second in both; ROSS
