@@ -26,7 +26,7 @@ class SimulateOptions(Options):
     t_end: float = option(help="duration", unit="s", gt=0)
     dt: float = option(help="time step (output interval for cvodes/idas)", unit="s", gt=0)
     method: str = option("newmark", help="integrator", choices=METHODS)
-    nonlinearity: str = option("quadratic", help="bearing model", choices=NONLINEARITIES)
+    nonlinearity: str = option("film", help="bearing model", choices=NONLINEARITIES)
     x0: str = option("equilibrium", help="start at rest at the equilibrium or on the linear "
                      "steady-state orbit", choices=("equilibrium", "linear"))
     modes: int | None = option(None, help="Craig-Bampton reduction with this many interior "

@@ -139,7 +139,7 @@ def simulate(
     t_end: float,
     dt: float,
     method: str = "newmark",
-    nonlinearity: str = "quadratic",
+    nonlinearity: str = "film",
     x0: Any = "equilibrium",
     equilibrium: StaticSolution | None = None,
     modes: int | None = None,
@@ -164,8 +164,12 @@ def simulate(
         Duration and step (the output interval for cvodes/idas), s.
     method : {"newmark", "cvodes", "idas", "rk4"}
         Integrator (see the module docstrings).
-    nonlinearity : {"linear", "quadratic", "quadratic-full", "film"}
-        Bearing model (see :mod:`rotorcas.dynamics.system`).
+    nonlinearity : {"film", "quadratic", "quadratic-full", "linear"}
+        Bearing model (see :mod:`rotorcas.dynamics.system`).  The default is the full film
+        force, as for :func:`rotorcas.periodic_orbit`; ``"quadratic"`` is the paper's model
+        (eq. 29-31), a Taylor expansion about the equilibrium that holds for small orbits
+        only: with a large orbit near a critical speed it can carry the journal out of its
+        bore (the paper's rotor at 666 rad/s), which the film cannot.
     x0 : "equilibrium", "linear", PeriodicOrbit or array (2n,)
         Start at rest at the equilibrium (as the paper), on the linear steady-state orbit, on
         a periodic orbit of the same system (at its t = 0), or at given reduced (q, v).  A

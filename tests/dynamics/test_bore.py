@@ -21,7 +21,8 @@ def test_a_run_that_leaves_the_bore_names_the_bearing_the_time_and_the_eccentric
     # grows past its clearance until the Newton loop (or the arithmetic) gives up
     rotor = rc.load_problem(PROBLEMS / "three_support.toml").rotor
     with pytest.raises(rc.ConvergenceError) as err:
-        rc.simulate(rotor, 1200.0, t_end=0.2, dt=5e-5, revolutions=1)
+        rc.simulate(rotor, 1200.0, t_end=0.2, dt=5e-5, revolutions=1,
+                    nonlinearity="quadratic")
     msg = str(err.value)
     assert "bearing at x=0.8 m" in msg and "(outside the bore)" in msg
     found = re.search(r"at t=([\d.e-]+) s the journal .* at eccentricity ([\d.e+-]+)", msg)
@@ -81,15 +82,15 @@ def test_a_linear_start_inside_the_bores_is_not_scaled():
 
 
 def test_a_taylor_model_outside_its_bore_says_to_use_the_film():
-    # the paper's rotor at ten times its unbalance, 320 rad/s: the quadratic model (the
-    # default) follows the journal past its clearance, where it has no answer; the film
-    # model keeps it inside and runs
+    # the paper's rotor at ten times its unbalance, 320 rad/s: the quadratic model follows
+    # the journal past its clearance, where it has no answer; the film model (the default)
+    # keeps it inside and runs
     rotor = rc.load_problem(Path(__file__).parents[2] / "problems" / "sarkar2010.toml").rotor
     rotor = dataclasses.replace(rotor, unbalances=tuple(
         dataclasses.replace(u, me=10 * u.me) for u in rotor.unbalances))
     T = 2 * np.pi / 320.4
     with pytest.raises(rc.ConvergenceError, match="nonlinearity='film'") as err:
-        rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100)
+        rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100, nonlinearity="quadratic")
     assert "outside the bore" in str(err.value)
-    sim = rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100, nonlinearity="film")
+    sim = rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100)
     assert np.all(np.isfinite(sim.q))
