@@ -135,7 +135,8 @@ def test_table_csv_and_dataframe_agree(results, tmp_path, name):
             # 10 significant digits
             np.testing.assert_allclose(back[k].to_numpy(), col, rtol=5.1e-10, atol=0)
         elif col.dtype.kind == "U":  # text: pandas reads an empty cell as missing (NaN)
-            assert back[k].fillna("").astype(str).tolist() == col.tolist(), k
+            text = back[k].astype(object).where(back[k].notna(), "")
+            assert text.astype(str).tolist() == col.tolist(), k
         else:
             assert back[k].tolist() == col.tolist(), k
 
