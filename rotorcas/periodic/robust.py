@@ -224,9 +224,15 @@ class OrbitAbsent(ConvergenceError):
     (:meth:`with_multipliers`)."""
 
     def __init__(self, head: str, advice: str, status: str, U: np.ndarray,
-                 ops: FourierProblem, evidence: str = "") -> None:
+                 ops: FourierProblem, lam: float, evidence: str = "") -> None:
         super().__init__(f"{head}.{evidence} {advice}", solver="homotopy", status=status)
-        self.head, self.advice, self.U, self.ops = head, advice, U, ops
+        self.head, self.advice, self.U, self.ops, self.lam = head, advice, U, ops, lam
+
+    def same_as(self, other: OrbitAbsent | None) -> bool:
+        """The same absence (kind, and where on the path within 2 % of the unbalance): at
+        another harmonic count, evidence that the absence is not the truncation's."""
+        return (other is not None and other.status == self.status
+                and abs(other.lam - self.lam) < 0.02)
 
     def with_multipliers(self, mu: np.ndarray) -> OrbitAbsent:
         """The same error with the leading multipliers of the last orbit in its message."""
@@ -239,7 +245,7 @@ class OrbitAbsent(ConvergenceError):
                          "point the response is quasi-periodic (oil whirl), and the "
                          "synchronous orbit, where it exists, is unstable.")
         return OrbitAbsent(self.head, self.advice, str(self.status), self.U, self.ops,
-                           evidence)
+                           self.lam, evidence)
 
 
 def _absence(ops: FourierProblem, U: np.ndarray, lam: float, eps: np.ndarray,
@@ -255,19 +261,19 @@ def _absence(ops: FourierProblem, U: np.ndarray, lam: float, eps: np.ndarray,
                 f"no periodic orbit inside the bore {where}: following the orbit from the "
                 f"static equilibrium, bearing {j}'s journal reaches its wall (eccentricity "
                 f"ratio {eps[j]:.4f}) at {100 * lam:.1f} % of the unbalance",
-                "Reduce the unbalance, or check the clearance and the load", "wall", U, ops)
+                "Reduce the unbalance, or check the clearance and the load", "wall", U, ops, lam)
     if lam < 0.0 or t[-1] < 0:
         return OrbitAbsent(
             f"no synchronous orbit connected to the static equilibrium {where}: the family "
             f"of orbits over the unbalance turns back at {100 * lam:.1f} % of it{ecc}",
             "The orbit at full unbalance, if any, lies on another branch: follow it in speed "
             "with rc.continuation from a speed where it converges, and use its orbit as "
-            "periodic_orbit(..., guess=...)", "turned back", U, ops)
+            "periodic_orbit(..., guess=...)", "turned back", U, ops, lam)
     return OrbitAbsent(
         f"the periodic orbit {where} could not be followed beyond {100 * lam:.1f} % of the "
         f"unbalance from the static equilibrium{ecc}",
         "Try more harmonics, method='collocation', or a guess from a neighbouring speed",
-        "stalled", U, ops)
+        "stalled", U, ops, lam)
 
 
 def solve_robust(ops: FourierProblem, U0: np.ndarray | None, tol: float, max_iter: int,

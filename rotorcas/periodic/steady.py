@@ -175,6 +175,7 @@ def periodic_orbit(
         Q: np.ndarray | None
         ops = None
         out = Outcome()
+        absent: OrbitAbsent | None = None
         while True:
             if solver == "ipopt":
                 from .ipopt import solve_fourier_ipopt
@@ -187,13 +188,13 @@ def periodic_orbit(
                 try:
                     Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow,
                                                        reuse=ops, report=out)
-                except ConvergenceError as err:
+                except OrbitAbsent as err:
                     # too few harmonics can have no orbit where the rotor has one (a sharp
-                    # orbit whose 2X is a quarter of its 1X): double them, from the start
-                    if harmonics is not None or H >= H_max:
-                        if isinstance(err, OrbitAbsent):  # with the evidence
-                            raise err.with_multipliers(_evidence(err)) from None
-                        raise
+                    # orbit whose 2X is a quarter of its 1X): double them, from the start,
+                    # until the absence repeats itself at two counts (then it is the rotor's)
+                    if harmonics is not None or H >= H_max or err.same_as(absent):
+                        raise err.with_multipliers(_evidence(err)) from None
+                    absent = err
                     out.notes.append(f"no orbit with {H} harmonics ({err.status})")
                     out.path = "direct"
                     H, U0 = min(H_max, 2 * H), None
