@@ -192,3 +192,26 @@ def test_matrix_free_collocation_step_equals_the_dense_one(monkeypatch):
     a = dense.harmonics(JOURNAL, n=3).amplitude
     np.testing.assert_allclose(free.harmonics(JOURNAL, n=3).amplitude, a, rtol=0,
                                atol=1e-9 * a.max())
+
+
+def test_an_absence_that_repeats_at_two_harmonic_counts_is_reported(monkeypatch):
+    # the wall (made to bite early, on a path cut short after three points) is met at the
+    # same fraction of the unbalance with 8 and with 16 harmonics: the absence is the
+    # rotor's, not the truncation's, and the solve stops there instead of doubling the
+    # harmonics up to the cap
+    from rotorcas.periodic import steady
+
+    monkeypatch.setattr(robust, "WALL", 0.5)
+    monkeypatch.setattr(robust, "HOMOTOPY_STEP", (0.25, 1e-3, 3))
+    counts = []
+    real = steady.solve_fourier
+
+    def spy(system, k, H, *args, **kwargs):
+        counts.append(H)
+        return real(system, k, H, *args, **kwargs)
+
+    monkeypatch.setattr(steady, "solve_fourier", spy)
+    with pytest.raises(ConvergenceError, match="reaches its wall") as err:
+        rc.periodic_orbit(_paper(30.0), speed=650.0, floquet=False)
+    assert err.value.status == "wall"
+    assert counts == [8, 16]
