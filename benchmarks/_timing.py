@@ -3,6 +3,7 @@ puts this folder on the path)."""
 
 from __future__ import annotations
 
+import statistics
 import time
 import timeit
 from collections.abc import Callable
@@ -26,3 +27,18 @@ def per_call_us(fn: Callable[[], Any], number: int | None = None) -> float:
     if number is None:
         number, _ = timer.autorange()
     return min(timer.repeat(repeat=5, number=number)) / number * 1e6
+
+
+def median_time(fn: Callable[[], Any], repeat: int = 20, warmup: int = 1
+                ) -> tuple[float, float]:
+    """``(median, best)`` wall time in s of ``repeat`` calls of ``fn`` after ``warmup``
+    untimed calls (the median follows the typical call on a shared machine, the best the
+    quietest)."""
+    for _ in range(warmup):
+        fn()
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(statistics.median(times)), min(times)
