@@ -121,13 +121,20 @@ def error_text(exc: BaseException) -> str:
 
 
 def where_rotorcas() -> str:
+    """Where the measured rotorcas lives, its commit, and whether its tree has uncommitted
+    changes (then the commit alone does not say what was measured)."""
     path = Path(rc.__file__).resolve().parents[1]
-    try:
-        head = subprocess.run(["git", "-C", str(path), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        head = "?"
-    return f"{path} (git {head or '?'})"
+
+    def git(*cmd: str) -> str:
+        try:
+            return subprocess.run(["git", "-C", str(path), *cmd], capture_output=True,
+                                  text=True, timeout=10).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+
+    head = git("rev-parse", "--short", "HEAD") or "?"
+    dirty = git("status", "--porcelain", "--", "rotorcas", "problems")
+    return f"{path} (git {head}{', with uncommitted changes' if dirty else ''})"
 
 
 # -- problems and variants -----------------------------------------------------------------
