@@ -29,16 +29,17 @@ def per_call_us(fn: Callable[[], Any], number: int | None = None) -> float:
     return min(timer.repeat(repeat=5, number=number)) / number * 1e6
 
 
-def median_time(fn: Callable[[], Any], repeat: int = 20, warmup: int = 1
-                ) -> tuple[float, float]:
-    """``(median, best)`` wall time in s of ``repeat`` calls of ``fn`` after ``warmup``
-    untimed calls (the median follows the typical call on a shared machine, the best the
-    quietest)."""
+def median_time(fn: Callable[[], Any], repeat: int = 20, warmup: int = 1,
+                clock: Callable[[], float] = time.perf_counter) -> tuple[float, float]:
+    """``(median, best)`` time in s of ``repeat`` calls of ``fn`` after ``warmup`` untimed
+    calls, by ``clock`` (wall time by default; ``time.process_time`` gives the process's CPU
+    time, the steadier figure on a busy shared machine).  The median follows the typical
+    call, the best the quietest."""
     for _ in range(warmup):
         fn()
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return float(statistics.median(times)), min(times)

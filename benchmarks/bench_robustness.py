@@ -58,14 +58,15 @@ its success counts.
 
 Then the robust path's cost on the paper's example: the median of 20 warm runs of
 ``rc.periodic_orbit(rc.load_problem("problems/sarkar2010.toml").rotor, speed=500.0)``,
-against ``--baseline-ms`` (default: the value measured on main, see BASELINE_MS).
+wall and CPU time, against ``--baseline-ms`` and ``--baseline-cpu-ms`` (defaults: the values
+measured on main, see BASELINE_MS; on a busy shared machine compare the CPU times).
 
 Run (BLAS on one thread; ``PYTHONPATH=/work/main`` measures another checkout, with the
 problem files shipped there):
     python benchmarks/bench_robustness.py --quick
     python benchmarks/bench_robustness.py [--problems sarkar2010,jeffcott] [--speeds 10]
         [--methods fourier,collocation,newmark,continuation,sweep] [--no-variants]
-        [--truth-budget 120] [--json out.json] [--baseline-ms 6.6]
+        [--truth-budget 120] [--json out.json] [--baseline-ms 6.6] [--baseline-cpu-ms 6.9]
 """
 
 from __future__ import annotations
@@ -96,10 +97,13 @@ QUICK_PROBLEMS = ("sarkar2010", "jeffcott")
 METHODS = ("fourier", "collocation", "newmark", "continuation", "sweep")
 POINT_METHODS = ("fourier", "collocation", "newmark")
 UNBALANCE_SCALES = (0.3, 3.0, 10.0)
-#: the paper example's periodic_orbit(speed=500) on main at 4eca9df, median of 20 warm runs:
-#: 6.2-6.8 ms in five runs on the shared 2-core machine (load ~2.7; the README's quiet-machine
-#: figure is 4.4-4.7 ms)
+#: the paper example's periodic_orbit(speed=500), median of 20 warm runs, on main: wall time
+#: 6.2-6.8 ms in five runs at 13:27 on 2026-12-18 (its working tree then: 4eca9df with
+#: uncommitted work on rotorcas/periodic; load ~2.7 on the shared 2-core machine; the README's
+#: quiet-machine figure is 4.4-4.7 ms); CPU time 6.6-7.1 ms in four runs of main at 44efa6c at
+#: 14:06 (load ~5, when the wall time was 20-24 ms: compare CPU times on a busy machine)
 BASELINE_MS = 6.6
+BASELINE_CPU_MS = 6.9
 STEPS_PER_REV = 200
 PIECE_REVS = 20  # revolutions per transient piece: two 10-revolution windows
 WINDOW_REVS = 10
@@ -486,14 +490,27 @@ def point_line(p: dict[str, Any], methods: list[str]) -> str:
 
 
 # -- the run --------------------------------------------------------------------------------
-def paper_cost(baseline_ms: float) -> dict[str, float]:
+def paper_cost(baseline_ms: float, baseline_cpu_ms: float) -> dict[str, float]:
     rotor = rc.load_problem(PAPER).rotor
-    med, best = median_time(lambda: rc.periodic_orbit(rotor, speed=500.0), repeat=20, warmup=1)
-    ms = 1e3 * med
-    _say(f"paper example, rc.periodic_orbit(rotor, speed=500.0): median of 20 warm runs "
-         f"{ms:.2f} ms (best {1e3 * best:.2f}); reference {baseline_ms:.2f} ms "
-         f"(x{ms / baseline_ms:.2f})")
-    return {"median_ms": ms, "best_ms": 1e3 * best, "baseline_ms": baseline_ms}
+
+    def orbit() -> Any:
+        return rc.periodic_orbit(rotor, speed=500.0)
+
+    wall, wall_best = median_time(orbit, repeat=20, warmup=1)
+    cpu, cpu_best = median_time(orbit, repeat=20, warmup=0, clock=time.process_time)
+    r = {"median_ms": 1e3 * wall, "best_ms": 1e3 * wall_best, "baseline_ms": baseline_ms,
+         "median_cpu_ms": 1e3 * cpu, "best_cpu_ms": 1e3 * cpu_best,
+         "baseline_cpu_ms": baseline_cpu_ms}
+    _say(paper_line(r))
+    return r
+
+
+def paper_line(r: dict[str, float]) -> str:
+    return (f"paper example, rc.periodic_orbit(rotor, speed=500.0), median of 20 warm runs: "
+            f"wall {r['median_ms']:.2f} ms (best {r['best_ms']:.2f}; reference "
+            f"{r['baseline_ms']:.2f}, x{r['median_ms'] / r['baseline_ms']:.2f}), CPU "
+            f"{r['median_cpu_ms']:.2f} ms (best {r['best_cpu_ms']:.2f}; reference "
+            f"{r['baseline_cpu_ms']:.2f}, x{r['median_cpu_ms'] / r['baseline_cpu_ms']:.2f})")
 
 
 def run_problem(path: Path, args: argparse.Namespace, methods: list[str],
@@ -580,7 +597,9 @@ def main() -> None:
     ap.add_argument("--off-tol", type=float, default=1e-2,
                     help="a converged 1X further than this from the transient counts as off")
     ap.add_argument("--baseline-ms", type=float, default=BASELINE_MS,
-                    help="reference time of the paper example's periodic orbit, ms")
+                    help="reference wall time of the paper example's periodic orbit, ms")
+    ap.add_argument("--baseline-cpu-ms", type=float, default=BASELINE_CPU_MS,
+                    help="reference CPU time of the same, ms")
     ap.add_argument("--json", help="write the per-point records to this file")
     args = ap.parse_args()
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
@@ -606,7 +625,7 @@ def main() -> None:
         out: dict[str, Any] = {"options": vars(args), "methods": methods,
                                "rotorcas": where_rotorcas(), "skipped": skipped,
                                "problems": {}, "points": [], "branches": []}
-        out["paper"] = paper_cost(args.baseline_ms)
+        out["paper"] = paper_cost(args.baseline_ms, args.baseline_cpu_ms)
         for path in paths:
             run_problem(path, args, methods, out)
         _say("\nsummary over every problem and variant")
@@ -614,9 +633,7 @@ def main() -> None:
         print_table("all", [(m, tally(out["points"], out["branches"], m, args.off_tol))
                             for m in methods])
         print_matrix(out, methods, args.off_tol)
-        p = out["paper"]
-        _say(f"  paper example periodic_orbit(speed=500): {p['median_ms']:.2f} ms "
-             f"(reference {p['baseline_ms']:.2f} ms)")
+        _say("  " + paper_line(out["paper"]))
         out["wall_s"] = time.perf_counter() - t_start
         _say(f"  wall time {out['wall_s']:.0f} s")
         if args.json:
