@@ -48,6 +48,11 @@ Methods, each call as a user makes it (total times include the first call's comp
 - ``sweep``: ``rc.sweep(rotor, speeds=grid, analysis="periodic", executor="serial")`` per
   problem/variant (it stops at its first failing speed).
 
+Every analysis call is interrupted after ``--call-timeout`` s (300) and then counts as
+failed (CallTimeout): on main at 44efa6c one Fourier solve of the industrial train with 10x
+its unbalance, at 1.22x critical, was still in its unbalance homotopy (dense bordered solves
+at a growing harmonic count) after 20 minutes.  The ground truth is bounded by its own cap.
+
 Counts: "fail@settled" = raised (or, for a branch, stopped) where the transient settled (for
 continuation and sweep: at the grid speed nearest where they stopped); "fail elsewhere" =
 raised at a point whose transient did not settle or failed; "off" = converged but with a 1X
@@ -72,9 +77,11 @@ problem files shipped there):
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import logging
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -122,6 +129,36 @@ def _say(*args: Any) -> None:
 
 def error_text(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {str(exc)[:80]}"
+
+
+class CallTimeout(BaseException):
+    """A call ran past ``--call-timeout``.  Not an Exception, so that a library's own
+    ``except Exception`` (around evidence for an error message, say) cannot swallow it."""
+
+
+#: seconds one analysis call may take before it is interrupted (0: no limit); set in main
+CALL_TIMEOUT = [0.0]
+
+
+@contextlib.contextmanager
+def time_limit() -> Any:
+    """Interrupt the block after CALL_TIMEOUT s (SIGALRM; it fires between Python bytecodes,
+    so a long compiled or LAPACK call finishes first)."""
+    limit = CALL_TIMEOUT[0]
+    if limit <= 0:
+        yield
+        return
+
+    def stop(signum: int, frame: Any) -> None:
+        raise CallTimeout(f"no answer within {limit:g} s (interrupted)")
+
+    old = signal.signal(signal.SIGALRM, stop)
+    signal.setitimer(signal.ITIMER_REAL, limit)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, old)
 
 
 def where_rotorcas() -> str:
@@ -303,15 +340,18 @@ def run_point_method(method: str, rotor: rc.Rotor, speed: float, newmark_steps: 
     rec: dict[str, Any] = {"ok": False, "error": None, "a1": None}
     t0 = time.perf_counter()
     try:
-        if method == "newmark":
-            T = 2 * np.pi / speed
-            rc.simulate(rotor, speed, t_end=20 * T, dt=T / newmark_steps, method="newmark")
-        else:
-            orb = rc.periodic_orbit(rotor, speed=speed, nonlinearity="film", method=method)
-            rec["a1"] = [orb.harmonics(x, n=3).amplitude[0].tolist() for x in stations]
-            rec["stable"] = orb.stable
+        with time_limit():
+            if method == "newmark":
+                T = 2 * np.pi / speed
+                rc.simulate(rotor, speed, t_end=20 * T, dt=T / newmark_steps,
+                            method="newmark")
+            else:
+                orb = rc.periodic_orbit(rotor, speed=speed, nonlinearity="film",
+                                        method=method)
+                rec["a1"] = [orb.harmonics(x, n=3).amplitude[0].tolist() for x in stations]
+                rec["stable"] = orb.stable
         rec["ok"] = True
-    except Exception as exc:
+    except (Exception, CallTimeout) as exc:
         rec["error"] = error_text(exc)
     rec["time"] = time.perf_counter() - t0
     return rec
@@ -326,14 +366,15 @@ def run_continuation(rotor: rc.Rotor, grid: np.ndarray) -> dict[str, Any]:
     rec: dict[str, Any] = {"ok": False, "error": None, "coverage": 0.0, "stop_speed": lo}
     t0 = time.perf_counter()
     try:
-        br = rc.continuation(rotor, speeds=(lo, hi), nonlinearity="film")
+        with time_limit():
+            br = rc.continuation(rotor, speeds=(lo, hi), nonlinearity="film")
         s = br.speeds
         cover = (min(hi, float(s.max())) - max(lo, float(s.min()))) / (hi - lo)
         rec.update(coverage=max(cover, 0.0), points=int(s.size), completed=br.completed,
                    message=br.message[:80], stop_speed=br.last_speed,
                    bifurcations=[(b.kind, float(b.speed)) for b in br.bifurcations])
         rec["ok"] = bool(br.completed and cover >= 1 - 1e-9)
-    except Exception as exc:
+    except (Exception, CallTimeout) as exc:
         rec["error"] = error_text(exc)
     rec["time"] = time.perf_counter() - t0
     return rec
@@ -343,7 +384,8 @@ def run_sweep(rotor: rc.Rotor, grid: np.ndarray) -> dict[str, Any]:
     rec: dict[str, Any] = {"ok": False, "error": None, "a1": None, "stop_speed": None}
     t0 = time.perf_counter()
     try:
-        tab = rc.sweep(rotor, speeds=list(grid), analysis="periodic", executor="serial")
+        with time_limit():
+            tab = rc.sweep(rotor, speeds=list(grid), analysis="periodic", executor="serial")
         c = tab.columns
         stations = [b.x for b in rotor.bearings]
         a1 = np.zeros((grid.size, len(stations), 2))
@@ -353,7 +395,7 @@ def run_sweep(rotor: rc.Rotor, grid: np.ndarray) -> dict[str, Any]:
                                      & (np.abs(c["x_m"] - x) <= 1e-9) & (c["harmonic"] == 1))
                 a1[i, j] = c["amplitude_y_m"][row[0]], c["amplitude_z_m"][row[0]]
         rec.update(ok=True, a1=a1.tolist())
-    except Exception as exc:
+    except (Exception, CallTimeout) as exc:
         rec["error"] = error_text(exc)
         m = re.search(r"speed=([0-9.eE+-]+) rad/s", str(exc))
         rec["stop_speed"] = float(m.group(1)) if m else None
@@ -590,6 +632,9 @@ def main() -> None:
     ap.add_argument("--truth-budget", type=float,
                     help="wall-time cap of one ground-truth transient, s (default 120, "
                          "--quick 30)")
+    ap.add_argument("--call-timeout", type=float, default=300.0,
+                    help="interrupt an analysis call after this many s and count it failed "
+                         "(0: no limit)")
     ap.add_argument("--steps-per-rev", type=int, default=STEPS_PER_REV,
                     help="ground-truth Newmark steps per revolution (at least 200)")
     ap.add_argument("--newmark-steps-per-rev", type=int, default=100,
@@ -615,6 +660,7 @@ def main() -> None:
     args.speeds = args.speeds or (3 if args.quick else 10)
     args.truth_budget = args.truth_budget or (30.0 if args.quick else 120.0)
     logging.getLogger("rotorcas").setLevel(logging.ERROR)  # the records hold the messages
+    CALL_TIMEOUT[0] = args.call_timeout
 
     t_start = time.perf_counter()
     with threadpool_limits(limits=1):
