@@ -570,6 +570,8 @@ def run_problem(path: Path, args: argparse.Namespace, methods: list[str],
     _say(f"\n{path.stem}: first critical speed {crit:.1f} rad/s ({how}); grid "
          f"{grid[0]:.1f}-{grid[-1]:.1f} rad/s, {grid.size} speeds" +
          "".join(f"; {n}" for n in notes))
+    if args.variants:
+        cases = [(n, r) for n, r in cases if n in args.variants.split(",")]
     for name, rotor in cases:
         _say(f"  {path.stem} / {name}")
         _say(f"    {'speed':>8} {'xcrit':>5} {'transient':<17}{'revs':>5} {'s':>6}"
@@ -627,6 +629,8 @@ def main() -> None:
                     help=f"comma-separated subset of {','.join(METHODS)}")
     ap.add_argument("--speeds", type=int, help="speeds per grid (default 10, --quick 3)")
     ap.add_argument("--no-variants", action="store_true", help="base problems only")
+    ap.add_argument("--variants", help="comma-separated variants to run (base, me x0.3, "
+                    "me x3, me x10, aligned; default all)")
     ap.add_argument("--max-revolutions", type=int, default=300,
                     help="cap of the ground-truth transient, revolutions")
     ap.add_argument("--truth-budget", type=float,
