@@ -107,11 +107,16 @@ def test_large_unbalance_at_resonance_takes_the_homotopy(unbalance):
                                atol=1e-5 * a.max())
 
 
-def test_a_journal_at_its_wall_is_reported_as_such(monkeypatch):
-    # make the wall test bite below the eccentricity the orbit reaches (0.96 at x30): the
-    # error must say the journal reached its wall, with the eccentricity and multipliers
+@pytest.fixture
+def early_wall(monkeypatch):
+    """The wall test made to bite below the eccentricity the x30 orbit reaches (0.96), on a
+    homotopy cut short after three points."""
     monkeypatch.setattr(robust, "WALL", 0.5)
     monkeypatch.setattr(robust, "HOMOTOPY_STEP", (0.25, 1e-3, 3))
+
+
+def test_a_journal_at_its_wall_is_reported_as_such(early_wall):
+    # the error says the journal reached its wall, with the eccentricity and multipliers
     with pytest.raises(ConvergenceError, match="reaches its wall") as err:
         rc.periodic_orbit(_paper(30.0), speed=650.0, floquet=False, harmonics=12)
     assert err.value.status == "wall"
@@ -194,15 +199,12 @@ def test_matrix_free_collocation_step_equals_the_dense_one(monkeypatch):
                                atol=1e-9 * a.max())
 
 
-def test_an_absence_that_repeats_at_two_harmonic_counts_is_reported(monkeypatch):
-    # the wall (made to bite early, on a path cut short after three points) is met at the
-    # same fraction of the unbalance with 8 and with 16 harmonics: the absence is the
-    # rotor's, not the truncation's, and the solve stops there instead of doubling the
-    # harmonics up to the cap
+def test_an_absence_that_repeats_at_two_harmonic_counts_is_reported(early_wall, monkeypatch):
+    # the wall is met at the same fraction of the unbalance with 8 and with 16 harmonics:
+    # the absence is the rotor's, not the truncation's, and the solve stops there instead of
+    # doubling the harmonics up to the cap
     from rotorcas.periodic import steady
 
-    monkeypatch.setattr(robust, "WALL", 0.5)
-    monkeypatch.setattr(robust, "HOMOTOPY_STEP", (0.25, 1e-3, 3))
     counts = []
     real = steady.solve_fourier
 
