@@ -176,7 +176,12 @@ def unbalance_homotopy(ops: FourierProblem, tol: float, limit: Limit | None,
                                solver="homotopy", status="non-finite")
     ref = np.zeros(n + 1)
     ref[-1] = 1.0
-    t = tangent(J, ref)
+    try:
+        t = tangent(J, ref)
+    except np.linalg.LinAlgError:
+        raise ConvergenceError("the orbit's Newton matrix is singular at the static "
+                               "equilibrium (a Floquet multiplier at +1 there)",
+                               solver="homotopy", status="singular") from None
     ds_max, ds_min, most = HOMOTOPY_STEP
     ds = 0.1
     eps_max = np.zeros(0) if limit is None else limit.eccentricity(np.zeros((nb2, N)))
@@ -193,8 +198,15 @@ def unbalance_homotopy(ops: FourierProblem, tol: float, limit: Limit | None,
                 break
             continue
         z_new, J, its = res
+        try:
+            t_new = tangent(J, t)
+        except np.linalg.LinAlgError:  # a singular point of the path: step past it
+            ds *= 0.5
+            if ds < ds_min:
+                break
+            continue
         points += 1
-        t = tangent(J, t)
+        t = t_new
         U_new, lam_new = unpack(z_new)
         if limit is not None:
             eps_max = np.maximum(eps_max, limit.eccentricity(U_new))
