@@ -11,9 +11,9 @@ of a finite element model do not pollute the multipliers).  ``rc.continuation`` 
 orbit over spin speed (:mod:`rotorcas.periodic.continuation`).
 """
 
-from .collocation import CollocationScheme
 from .multipliers import FLOQUET, floquet_multipliers
 from .orbit import PeriodicOrbit, classify_multipliers
+from .scheme import CollocationScheme
 from .steady import MAX_HARMONICS, max_harmonics, periodic_orbit
 
 __all__ = [

@@ -18,19 +18,28 @@ linearisation gives the monodromy of an orbit found by any other method.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
-from numpy.polynomial import legendre as npleg
 from scipy.sparse.linalg import LinearOperator, gmres
 
-from .._validate import choice, fmt
 from ..dynamics.system import DynamicSystem
-from ..errors import ConvergenceError, ModelError
+from ..errors import ConvergenceError
+from .banded_intervals import BandedIntervals
 from .bore import journal_limit
-from .first_order import FirstOrder, evaluate, force_kernel
+from .first_order import FirstOrder
+from .scheme import (
+    POINTS,
+    CollocationScheme,
+    ForcedIntervals,
+    IntervalMaps,
+    _butcher,
+    _butcher_eig,
+    butcher,
+    butcher_nodes,
+    condensed_jacobians,
+    stage_blocks,
+)
 
 __all__ = [
     "POINTS",
@@ -40,70 +49,10 @@ __all__ = [
     "butcher",
     "butcher_nodes",
     "condensed_jacobians",
+    "interval_operators",
     "solve_collocation",
     "stage_blocks",
 ]
-
-POINTS = ("radau", "legendre")
-
-
-@functools.lru_cache(maxsize=64)
-def _butcher(degree: int, points: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    return butcher(degree, points)
-
-
-@functools.lru_cache(maxsize=64)
-def _butcher_eig(degree: int, points: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(lam, V, V^-1) with a = V diag(lam) V^-1 for the collocation matrix a (read-only)."""
-    lam, V = np.linalg.eig(_butcher(degree, points)[1])
-    out = (lam, V, np.linalg.inv(V))
-    for arr in out:
-        arr.flags.writeable = False
-    return out
-
-
-def butcher(degree: int, points: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Collocation points c, matrix a and weights b of Gauss-Legendre or Radau IIA collocation.
-
-    >>> c, a, b = butcher(2, "radau")
-    >>> [round(float(v), 12) for v in c]
-    [0.333333333333, 1.0]
-    """
-    choice("points", points, POINTS)
-    if not isinstance(degree, int | np.integer) or not 1 <= degree <= 12:
-        raise ModelError(f"degree must be an integer in [1, 12], got {fmt(degree)}")
-    if points == "legendre":
-        c = (npleg.legroots([0] * degree + [1]) + 1) / 2
-    else:  # right Radau points: zeros of P_d - P_{d-1} on [-1, 1], mapped to [0, 1]
-        coef = np.zeros(degree + 1)
-        coef[degree], coef[degree - 1] = 1.0, -1.0
-        c = (np.sort(npleg.legroots(coef).real) + 1) / 2
-        c[-1] = 1.0
-    d = c.size
-    a, b = np.zeros((d, d)), np.zeros(d)
-    for j in range(d):
-        others = np.delete(c, j)
-        poly = np.poly1d(np.poly(others)) / np.prod(c[j] - others)
-        prim = np.polyint(poly)
-        b[j] = prim(1.0) - prim(0.0)
-        a[:, j] = prim(c) - prim(0.0)
-    return c, a, b
-
-
-@dataclass(frozen=True)
-class CollocationScheme:
-    """Intervals, degree and point family of a collocation discretisation."""
-
-    intervals: int = 40
-    degree: int = 4
-    points: str = "radau"
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.intervals, int | np.integer) or self.intervals < 2:
-            raise ModelError(f"intervals must be an integer >= 2, got {fmt(self.intervals)}")
-        choice("points", self.points, POINTS)
-        if not isinstance(self.degree, int | np.integer) or not 1 <= self.degree <= 12:
-            raise ModelError(f"degree must be an integer in [1, 12], got {fmt(self.degree)}")
 
 
 def _shifted_inverses(A0: np.ndarray, shifts: np.ndarray) -> np.ndarray:
@@ -121,73 +70,9 @@ def _shifted_inverses(A0: np.ndarray, shifts: np.ndarray) -> np.ndarray:
     return np.concatenate([top, bottom], axis=1)
 
 
-def stage_blocks(Jf: np.ndarray) -> np.ndarray:
-    """Block-diagonal journal Jacobians (N, d nb2, d 2 nb2) of every interval from the
-    Jacobians Jf (N, d, nb2, 2 nb2) at its collocation points."""
-    N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
-    blk = np.zeros((N, d * nb2, d * 2 * nb2))
-    for i in range(d):
-        blk[:, i * nb2 : (i + 1) * nb2, i * 2 * nb2 : (i + 1) * 2 * nb2] = Jf[:, i]
-    return blk
-
-
-def force_systems(CQ: np.ndarray, Jf: np.ndarray) -> np.ndarray:
-    """I - blk_k CQ of every interval (N, d nb2, d nb2): the system whose solution gives
-    the journal forces of interval k from blk_k times its stage journal states."""
-    N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
-    # blk times a matrix stage by stage: blk is block-diagonal, one (nb2, 2 nb2) per stage
-    return np.eye(d * nb2)[None] - (Jf @ CQ.reshape(d, 2 * nb2, d * nb2)[None]).reshape(
-        N, d * nb2, d * nb2)
-
-
-def condensed_jacobians(CQ: np.ndarray, Jf: np.ndarray, right: np.ndarray | None = None,
-                        systems: np.ndarray | None = None) -> np.ndarray:
-    """W_k = blk_k (I - CQ blk_k)^-1 of every interval (blk_k: :func:`stage_blocks` of the
-    Jacobians Jf at its collocation points), so that the journal forces of a perturbation
-    are W_k times its stage journal states; as (I - blk_k CQ)^-1 blk_k (the same matrix:
-    blk (I - CQ blk) = (I - blk CQ) blk), a system of the d nb2 forces instead of the
-    2 d nb2 states.  With ``right`` (2 d nb2, m), W_k @ right instead, as
-    (I - blk_k CQ)^-1 (blk_k right), which never forms W_k.  ``systems``: the
-    :func:`force_systems` of CQ and Jf, when the caller already has them."""
-    N, d, nb2 = Jf.shape[0], Jf.shape[1], Jf.shape[2]
-    # the small systems by their inverses: numpy's batched solve costs about 10 us per
-    # system of this size in overhead, three times its inverse and product
-    Ai = np.linalg.inv(force_systems(CQ, Jf) if systems is None else systems)
-    if right is None:
-        return Ai @ stage_blocks(Jf)
-    m = right.shape[1]
-    return Ai @ (Jf @ right.reshape(d, 2 * nb2, m)[None]).reshape(N, d * nb2, m)
-
-
-class IntervalMaps:
-    """The transitions and monodromy of a collocation whose intervals condense to
-
-        x_next = Phi_x x + Phi_F f,   C X = CP x + CQ f,   f = blk C X
-
-    (attributes ``Phi_x``, ``Phi_F``, ``CP``, ``CQ`` and the sizes ``n2``), so that
-    G_k = Phi_x + Phi_F W_k CP with W_k = blk_k (I - CQ blk_k)^-1."""
-
-    Phi_x: np.ndarray
-    Phi_F: np.ndarray
-    CP: np.ndarray
-    CQ: np.ndarray
-    n2: int
-
-    def transitions(self, Jf: np.ndarray) -> np.ndarray:
-        """G_k = dx_{k+1}/dx_k of every interval given the force Jacobians at its points."""
-        return self.Phi_x[None] + self.Phi_F[None] @ condensed_jacobians(self.CQ, Jf, self.CP)
-
-    def monodromy(self, Jf: np.ndarray) -> np.ndarray:
-        """Product G_{N-1} ... G_0."""
-        G = self.transitions(Jf)
-        M = G[0]
-        for Gk in G[1:]:
-            M = Gk @ M
-        return M
-
-
-class IntervalOperators(IntervalMaps):
-    """The condensed collocation operators of one system, period and scheme."""
+class IntervalOperators(ForcedIntervals):
+    """The condensed collocation operators of one system, period and scheme, from the
+    first-order form (dense: O(n^3) in the model's size, through M^-1)."""
 
     def __init__(self, system: DynamicSystem, period: float, scheme: CollocationScheme) -> None:
         fo = FirstOrder.of(system)
@@ -224,30 +109,7 @@ class IntervalOperators(IntervalMaps):
         self.CP = (fo.C @ P).reshape(d * fo.C.shape[0], n2)
         self.CQ = (fo.C @ Q).reshape(d * fo.C.shape[0], d * nb2)
         self.CRg = (Rg @ fo.C.T).ravel()
-        self.t = h * np.arange(N)
-        self.tau = (self.t[:, None] + c[None, :] * h).ravel()
-        self.h, self.c, self.d, self.N, self.nb2, self.n2 = h, c, d, N, nb2, n2
-        self.speed = w
-        self.system = system
-        self.kernel = force_kernel(system, N * d) if nb2 else None
-
-    def forces(self, Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Journal forces and their Jacobians at all collocation points.
-
-        ``Y`` is (N, d, 2 nb2) with (u, v) per point; returns F (N, d, nb2) and
-        Jf (N, d, nb2, 2 nb2).
-        """
-        N, d, nb2 = self.N, self.d, self.nb2
-        if self.kernel is None:  # no bearing
-            return np.zeros((N, d, 0)), np.zeros((N, d, 0, 0))
-        flat = Y.reshape(N * d, 2 * nb2).T
-        F, Ju, Jv = evaluate(self.kernel, flat[:nb2], flat[nb2:], self.system.p)
-        Jf = np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
-        return F.T.reshape(N, d, nb2), Jf
-
-    def stage_forcing(self) -> np.ndarray:
-        """Re(CRg exp(i Omega t_k)) for every interval: (N, d * 2 nb2)."""
-        return np.real(np.exp(1j * self.speed * self.t)[:, None] * self.CRg[None, :])
+        self._mesh(system, period, scheme)
 
 
 def static_force(system: DynamicSystem) -> float:
@@ -259,7 +121,7 @@ def static_force(system: DynamicSystem) -> float:
     return float(np.abs(system.p.reshape(-1, JP.SIZE)[:, JP.SLOTS["force"]]).max())
 
 
-def roundoff_floor(ops: IntervalOperators, G: np.ndarray, F: np.ndarray, other: float) -> float:
+def roundoff_floor(ops: ForcedIntervals, G: np.ndarray, F: np.ndarray, other: float) -> float:
     """What the arithmetic can reach in a residual with the term F @ G.T: the dynamic film
     force is the difference F(u0 + u) - F0 of two forces of the static load's size, so it
     carries a round-off of a few ulps of F0 whatever its own size (at low speed or small
@@ -269,13 +131,13 @@ def roundoff_floor(ops: IntervalOperators, G: np.ndarray, F: np.ndarray, other: 
     return float(64 * np.finfo(float).eps * (g * f + other))
 
 
-def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forcing: np.ndarray,
-                     tol: float, max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Solve the condensed interval equations for Y given the boundary states x (N, n2)."""
+def _interval_newton(ops: ForcedIntervals, lin: np.ndarray, Y: np.ndarray, tol: float,
+                     max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Solve the condensed interval equations for Y given their linear part ``lin``
+    (N, d 2 nb2): CP x_k plus the stage forcing of every interval."""
     N, d, nb2 = ops.N, ops.d, ops.nb2
     if nb2 == 0:  # a linear rotor: nothing to solve inside the intervals
         return (Y, *ops.forces(Y))
-    lin = x @ ops.CP.T + forcing
     limit = journal_limit(ops.system)
     for _ in range(max_iter):
         F, Jf = ops.forces(Y)
@@ -298,17 +160,35 @@ def _interval_newton(ops: IntervalOperators, x: np.ndarray, Y: np.ndarray, forci
         # measures Y's error directly: once it is below tol, Y is converged (quadratically,
         # its remaining error is of the order of the correction squared)
         if np.abs(dY).max() <= tol * scale:
-            return (Y, *ops.forces(Y))
+            # the forces at the corrected states to first order: their error, of the order
+            # of the film's curvature times dY^2, is far below the round-off of F itself,
+            # and a kernel call (most of an interval Newton's cost) is saved
+            return Y, F - np.einsum("kdij,kdj->kdi", Jf, dY), Jf
     raise ConvergenceError("the collocation interval equations did not converge (a journal "
                            "state left the bore or the interval Newton stalled); try more "
                            "intervals", solver="newton", status="interval newton max_iter")
 
 
-#: above this many first-order states the cyclic Newton system is solved matrix-free (GMRES
-#: on products with the interval transitions, never formed) instead of through the dense
-#: monodromy: N products of 2n x 2n matrices per iteration are most of collocation's cost on
+#: above this many first-order states the interval maps come from banded solves of the
+#: second-order model (:class:`~rotorcas.periodic.banded_intervals.BandedIntervals`: O(n)
+#: where the first-order form is O(n^3)) and the cyclic Newton system is solved matrix-free
+#: (GMRES on products with the interval transitions, never formed) instead of through the
+#: dense monodromy: N products of 2n x 2n matrices per iteration would be most of the cost on
 #: a model of hundreds of DOFs
 MATRIX_FREE_ABOVE = 200
+#: the Krylov basis of the matrix-free cyclic step (two cycles of it are tried before the
+#: dense route)
+GMRES_RESTART = 80
+
+
+def interval_operators(system: DynamicSystem, period: float, scheme: CollocationScheme
+                       ) -> ForcedIntervals:
+    """The condensed interval maps of the collocation solve: banded (second-order) above
+    :data:`MATRIX_FREE_ABOVE` states when the journals are coordinates, else dense from the
+    first-order form."""
+    if 2 * system.n > MATRIX_FREE_ABOVE and system.journal_columns is not None:
+        return BandedIntervals(system, period, scheme)
+    return IntervalOperators(system, period, scheme)
 
 
 def solve_collocation(
@@ -320,7 +200,7 @@ def solve_collocation(
     max_iter: int = 50,
     journal_states: Callable[[np.ndarray], np.ndarray] | None = None,
     monodromy: bool = False,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, int, IntervalOperators]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, int, ForcedIntervals]:
     """Periodic collocation solution from the boundary-state guess ``x0`` (N, 2n).
 
     ``journal_states(t)``, optional: the guess's journal states (u, u') at times t,
@@ -335,42 +215,125 @@ def solve_collocation(
     (I - M) dx_0 = s, the products with G_k = Phi_x + Phi_F W_k CP taken without forming
     it), falling back to the dense route if GMRES does not converge.
     """
-    ops = IntervalOperators(system, period, scheme)
+    ops = interval_operators(system, period, scheme)
     N, d, nb2 = ops.N, ops.d, ops.nb2
-    forcing = ops.stage_forcing()
-    gk = np.real(np.exp(1j * ops.speed * ops.t)[:, None] * ops.phi_g[None, :])
     x = np.asarray(x0, dtype=float).copy()
-    Y = (x @ ops.CP.T + forcing).reshape(N, d, 2 * nb2)
     if journal_states is not None and nb2:
-        tau = (ops.t[:, None] + ops.c[None, :] * ops.h).ravel()
-        Y = np.asarray(journal_states(tau), dtype=float).reshape(N, d, 2 * nb2)
+        Y0 = np.asarray(journal_states(ops.tau), dtype=float).reshape(N, d, 2 * nb2)
+        joint = _joint_newton(ops, x, Y0, tol)
+        if joint is not None:
+            x, Y, Jf, it = joint
+            return x, Y, ops.monodromy(Jf) if monodromy else None, it, ops
+    else:
+        Y0 = None
+    x, Y, Jf, it = _nested_newton(ops, x, Y0, tol, max_iter)
+    return x, Y, ops.monodromy(Jf) if monodromy else None, it, ops
+
+
+#: Newton iterations of the joint (x, Y) solve from a good start before the nested one
+JOINT_ITERATIONS = 6
+
+
+def _residuals(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, bool]:
+    """(R_Y, R_x, F, Jf, converged) of the collocation equations at (x, Y): the interval
+    equations R_Y = Y - CP x - forcing - CQ F(Y) and the continuity R_x = Phi(x_k, Y_k) -
+    x_{k+1}, each against the tolerance (a hundredth of it for R_Y, which the continuity
+    equations amplify) or its round-off floor."""
+    N = ops.N
+    lin, end = ops.linear(x)
+    lin = lin + ops.stage_forcing()
+    F, Jf = ops.forces(Y)
+    Fr = F.reshape(N, -1)
+    RY = Y.reshape(N, -1) - lin - Fr @ ops.CQ.T
+    x_next = end + Fr @ ops.Phi_F.T + ops.end_forcing()
+    Rx = x_next - np.roll(x, -1, axis=0)
+    scale_x, scale_y = max(np.abs(x).max(), 1e-300), max(np.abs(Y).max(), 1e-300)
+    ok = bool(np.all(np.isfinite(RY)) and np.all(np.isfinite(Rx))
+              and np.abs(RY).max() <= max(1e-2 * tol * scale_y,
+                                          roundoff_floor(ops, ops.CQ, Fr, np.abs(lin).max()))
+              and np.abs(Rx).max() <= max(tol * scale_x, roundoff_floor(
+                  ops, ops.Phi_F, Fr, np.abs(x_next).max())))
+    return RY, Rx, F, Jf, ok
+
+
+def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int] | None:
+    """Newton on the boundary states and the stage journal states together, from a start
+    close to the orbit (the Fourier orbit): one film evaluation per iteration, where the
+    nested scheme solves the interval equations to convergence at every outer step.  The
+    linearised interval equations give dY_k = A_k^-1 (CP dx_k - R_Y,k), A_k = I - CQ blk_k,
+    so the continuity equations condense to the cyclic system of :func:`_cyclic_step` with
+    r_k = R_x,k - Phi_F W_k R_Y,k.  None when it does not converge (the caller falls back on
+    the nested scheme)."""
+    nb2 = ops.nb2
+    limit = journal_limit(ops.system)
+    last = np.inf
+    for it in range(1, JOINT_ITERATIONS + 1):
+        RY, Rx, _, Jf, ok = _residuals(ops, x, Y, tol)
+        if ok:
+            return x, Y, Jf, it
+        size = max(np.abs(RY).max() / max(np.abs(Y).max(), 1e-300),
+                   np.abs(Rx).max() / max(np.abs(x).max(), 1e-300))
+        if not np.isfinite(size) or size >= last:  # not converging: leave it to the nested
+            return None
+        last = size
+        W = condensed_jacobians(ops.CQ, Jf)  # (N, d nb2, d 2 nb2)
+        r = Rx - np.einsum("nf,kf->kn", ops.Phi_F, np.einsum("kfy,ky->kf", W, RY))
+        dx = _cyclic_step(ops, Jf, r, tol * max(np.abs(x).max(), 1e-300), W)
+        v = ops.linear(dx)[0] - RY
+        dY = (v + np.einsum("yf,kf->ky", ops.CQ, np.einsum("kfy,ky->kf", W, v))
+              ).reshape(Y.shape)
+        alpha = 1.0
+        if limit is not None:  # no step out of the bore (the film force is undefined there)
+            u, du = Y[..., :nb2].reshape(-1, nb2).T, dY[..., :nb2].reshape(-1, nb2).T
+            alpha = limit.step(u, du)
+        x, Y = x + alpha * dx, Y + alpha * dY
+    return None
+
+
+def _nested_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray | None, tol: float,
+                   max_iter: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Newton on the boundary states with the interval equations solved to convergence at
+    every step (robust from a poor start, such as the linear response)."""
+    N, d, nb2 = ops.N, ops.d, ops.nb2
+    forcing, gk = ops.stage_forcing(), ops.end_forcing()
+    lin, end = ops.linear(x)
+    if Y is None:
+        Y = (lin + forcing).reshape(N, d, 2 * nb2)
     scale = max(np.abs(x).max(), 1e-300)
     for it in range(1, max_iter + 1):
-        Y, F, Jf = _interval_newton(ops, x, Y, forcing, 1e-3 * tol)
-        x_next = x @ ops.Phi_x.T + F.reshape(N, -1) @ ops.Phi_F.T + gk
+        Y, F, Jf = _interval_newton(ops, lin + forcing, Y, 1e-3 * tol)
+        x_next = end + F.reshape(N, -1) @ ops.Phi_F.T + gk
         r = x_next - np.roll(x, -1, axis=0)  # r_k = Phi_k(x_k) - x_{k+1}
         floor = roundoff_floor(ops, ops.Phi_F, F.reshape(N, -1), np.abs(x_next).max())
         if np.abs(r).max() <= max(tol * scale, floor):
-            return x, Y, ops.monodromy(Jf) if monodromy else None, it, ops
-        x = x + _cyclic_step(ops, Jf, r)
+            return x, Y, Jf, it
+        x = x + _cyclic_step(ops, Jf, r, tol * scale)
+        lin, end = ops.linear(x)
         scale = max(np.abs(x).max(), 1e-300)
     raise ConvergenceError(f"periodic collocation did not converge in {max_iter} iterations",
                            solver="newton", status="max_iter")
 
 
-def _cyclic_step(ops: IntervalOperators, Jf: np.ndarray, r: np.ndarray) -> np.ndarray:
+def _cyclic_step(ops: ForcedIntervals, Jf: np.ndarray, r: np.ndarray, target: float,
+                 W: np.ndarray | None = None) -> np.ndarray:
     """The Newton correction dx (N, n2) of the periodic collocation equations:
-    dx_{k+1} = G_k dx_k + r_k with dx_N = dx_0."""
+    dx_{k+1} = G_k dx_k + r_k with dx_N = dx_0, so dx_0 solves (I - M) dx_0 = s with s the
+    recursion's end from dx_0 = 0.
+
+    Matrix-free, the step is inexact Newton: GMRES solves to a tenth of ``target`` (the
+    residual the collocation must reach) relative to the present residual, so the step's
+    error leaves the next residual below the target.  A monodromy with many multipliers
+    near the unit circle (lightly damped modes over a long period, at low speed) makes a
+    full-accuracy GMRES stall; a far smaller accuracy is all the Newton step needs."""
     N, n2 = ops.N, ops.n2
     if n2 > MATRIX_FREE_ABOVE:
-        WCP = condensed_jacobians(ops.CQ, Jf, ops.CP)  # (N, d nb2, n2): W_k CP
+        if W is None:
+            W = condensed_jacobians(ops.CQ, Jf)  # (N, d nb2, d 2 nb2)
 
         def G(k: int, v: np.ndarray) -> np.ndarray:
-            return ops.Phi_x @ v + ops.Phi_F @ (WCP[k] @ v)
-
-        s = np.zeros(n2)
-        for k in range(N):
-            s = G(k, s) + r[k]
+            return ops.transition(k, v, W)
 
         def one_minus_m(v: np.ndarray) -> np.ndarray:
             w = v
@@ -378,14 +341,14 @@ def _cyclic_step(ops: IntervalOperators, Jf: np.ndarray, r: np.ndarray) -> np.nd
                 w = G(k, w)
             return v - w
 
+        s = np.zeros(n2)
+        for k in range(N):
+            s = G(k, s) + r[k]
         A = LinearOperator((n2, n2), matvec=one_minus_m, dtype=float)
-        dx0, info = gmres(A, s, rtol=1e-13, atol=0.0, restart=60, maxiter=10)
+        rtol = float(np.clip(0.1 * target / max(np.abs(r).max(), 1e-300), 1e-12, 1e-3))
+        dx0, info = gmres(A, s, rtol=rtol, atol=0.0, restart=GMRES_RESTART, maxiter=2)
         if info == 0 and np.all(np.isfinite(dx0)):
-            dx = np.empty_like(r)
-            dx[0] = dx0
-            for k in range(N - 1):
-                dx[k + 1] = G(k, dx[k]) + r[k]
-            return dx
+            return _recurse(G, dx0, r)
     G_all = ops.transitions(Jf)
     s = np.zeros(n2)
     M = np.eye(n2)
@@ -398,13 +361,14 @@ def _cyclic_step(ops: IntervalOperators, Jf: np.ndarray, r: np.ndarray) -> np.nd
         raise ConvergenceError("the periodic collocation system is singular (a Floquet "
                                "multiplier at +1: a fold)", solver="newton",
                                status="singular") from None
+    return _recurse(lambda k, v: G_all[k] @ v, dx0, r)
+
+
+def _recurse(G: Callable[[int, np.ndarray], np.ndarray], dx0: np.ndarray, r: np.ndarray
+             ) -> np.ndarray:
+    """dx_{k+1} = G_k dx_k + r_k from dx_0, for k = 0 .. N - 2."""
     dx = np.empty_like(r)
     dx[0] = dx0
-    for k in range(N - 1):
-        dx[k + 1] = G_all[k] @ dx[k] + r[k]
+    for k in range(r.shape[0] - 1):
+        dx[k + 1] = G(k, dx[k]) + r[k]
     return dx
-
-
-def butcher_nodes(scheme: CollocationScheme) -> np.ndarray:
-    """The collocation nodes c (in (0, 1]) of one interval of ``scheme``."""
-    return _butcher(int(scheme.degree), scheme.points)[0]

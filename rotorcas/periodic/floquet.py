@@ -20,19 +20,12 @@ same discretisation, so they agree with its dense eigenvalues to the Arnoldi tol
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..dynamics.banded import BandedLU
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
-from .collocation import (
-    CollocationScheme,
-    _butcher,
-    _butcher_eig,
-    condensed_jacobians,
-    force_systems,
-)
+from .banded_intervals import BandedIntervals
+from .scheme import CollocationScheme, condensed_jacobians, force_systems
 
 __all__ = ["SparseMonodromy", "leading_multipliers"]
 
@@ -58,78 +51,11 @@ class SparseMonodromy:
 
     def __init__(self, system: DynamicSystem, period: float, scheme: CollocationScheme,
                  Jf: np.ndarray) -> None:
-        c, a, b = _butcher(int(scheme.degree), scheme.points)
-        N, d = scheme.intervals, c.size
-        n, nb2 = system.n, system.E.shape[0]
-        cols = system.journal_columns
-        if cols is None:
+        if system.journal_columns is None:
             raise ValueError("the sparse monodromy needs journals that are coordinates")
-        h = period / N
-        lam, V, self.Vi = _butcher_eig(int(scheme.degree), scheme.points)
-        self.V = V
-        self.shifts = h * lam
-        P, M, D, K = system.sparse
-        # (I - c A0)^-1 through S(c) = M + c D + c^2 K; conjugate shifts give conjugate
-        # solutions of conjugate right-hand sides, so only one of each pair is factorised
-        self._lu: list[tuple[int, bool]] = []
-        for i, s in enumerate(self.shifts):
-            j = next((src for src, conj in self._lu if not conj
-                      and abs(np.conj(self.shifts[src]) - s) <= 1e-12 * abs(s)), None)
-            if j is not None and abs(s.imag) > 0 and j not in {src for src, c in self._lu if c}:
-                self._lu.append((j, True))
-                continue
-            self._lu.append((i, False))
-        # the factorised shifts as one block-diagonal banded matrix: one solve per interval
-        # for all of them (the per-call overhead of a solve is most of its cost here)
-        self._unique = [i for i, (_, conj) in enumerate(self._lu) if not conj]
-        self._stacked = BandedLU(P.repeated(len(self._unique)), np.concatenate(
-            [(K * self.shifts[i] ** 2 + D * self.shifts[i] + M).astype(complex)
-             for i in self._unique]))
-        # x_{k+1} = x_k + sum_i w_i (X_i - x_k) with w = b^T a^-1 (w = e_d for Radau IIA)
-        self.w = np.linalg.solve(a.T, b)
-        self.n, self.nb2, self.d, self.N, self.h, self.a = n, nb2, d, N, h, a
-        # the stage states are sum_i V[:, i] Yt_i; a conjugate pair contributes twice the
-        # real part of one of its members, so only the factorised shifts (_unique) are kept
-        paired = {src for src, conj in self._lu if conj}
-        self._Vu = V[:, self._unique] * np.array([2.0 if i in paired else 1.0
-                                                  for i in self._unique])
-        wV = self.w @ self._Vu
-        keep = 1.0 - self.w.sum()
-        # stage u_i = sum_r Vu[i, r] (beta_r x1 + s_r y2_r), v_i = sum_r Vu[i, r] y2_r with
-        # (M + s_r D + s_r^2 K) y2_r = beta_r (M x2 - s_r K x1): M and K act once per
-        # interval for every shift
-        bu = self.Vi.sum(axis=1)[self._unique]
-        su = self.shifts[self._unique]
-        self._bu, self._bsu = bu, bu * su
-        self._jq = np.real(self._Vu @ bu)
-        self._jsq = self._Vu * su[None, :]
-        self._jv = self._Vu
-        # the end state's linear part in three operations per interval: the start state
-        # scaled row-wise (a_q on q, keep on v) plus Re([c_q; c_v] y2)
-        a_q = keep + float(np.real(wV @ bu))
-        self._c_qv = np.array([wV * su, wV])
-        self._lin = np.concatenate([np.full(n, a_q), np.full(n, keep)])[:, None]
-        # K acting on q and M on v as one product
-        self._KM = sp.block_diag([P.csc(K), P.csc(M)], format="csr")
-        self.cols = cols
-        # the journal-force columns Q = L0^-1 (h a kron Bf), Bf f = (0, M^-1 E^T f): the mixed
-        # right-hand side of shift i for the force f at stage j is h (V^-1 a)_ij E^T e_f, so
-        # one solve Z_r = S(c_r)^-1 E^T per factorised shift gives them all
-        Et = np.zeros((n, nb2))
-        Et[cols, np.arange(nb2)] = 1.0
-        u = len(self._unique)
-        Z = self._stacked.solve(np.tile(Et.astype(complex), (u, 1))).reshape(u, n, nb2)
-        Cf = self._Vu[:, :, None] * (h * (self.Vi @ a))[self._unique][None]  # (d, u, d)
-        ZJ = Z[:, cols]  # (u, nb2, nb2)
-        CQ = np.empty((d, 2, nb2, d, nb2))
-        CQ[:, 0] = np.einsum("lrj,r,raf->lajf", Cf, su, ZJ).real
-        CQ[:, 1] = np.einsum("lrj,raf->lajf", Cf, ZJ).real
-        self.CQ = CQ.reshape(d * 2 * nb2, d * nb2)
-        Wc = np.einsum("l,lrj->rj", self.w, Cf)
-        Phi_F = np.empty((2, n, d, nb2))
-        Phi_F[0] = np.einsum("rj,r,rnf->njf", Wc, su, Z).real
-        Phi_F[1] = np.einsum("rj,rnf->njf", Wc, Z).real
-        self.Phi_F = Phi_F.reshape(2 * n, d * nb2)
+        self.maps = BandedIntervals(system, period, scheme)
+        self.n, self.N = system.n, scheme.intervals
+        self.CQ, self.Phi_F = self.maps.CQ, self.maps.Phi_F
         # W_k = blk (I - CQ blk)^-1, so that dF = W_k (C X^P dx): formed on the first product
         # of more than a few vectors (Arnoldi makes dozens); a product or two (the guard of
         # the reduced route) solves with I - blk CQ instead
@@ -141,7 +67,7 @@ class SparseMonodromy:
     def _forces(self, k: int, stages: np.ndarray) -> np.ndarray:
         """The journal forces of interval ``k`` for its stage journal states (rows)."""
         if self._W is None and self.matvecs < 2:
-            d, nb2, m = self.d, self.nb2, stages.shape[1]
+            d, nb2, m = self.maps.d, self.maps.nb2, stages.shape[1]
             rhs = (self._Jf[k] @ stages.reshape(d, 2 * nb2, m)).reshape(d * nb2, m)
             return np.linalg.solve(self._A[k], rhs)
         if self._W is None:
@@ -149,38 +75,17 @@ class SparseMonodromy:
         return self._W[k] @ stages
 
     def apply(self, x: np.ndarray) -> np.ndarray:
-        """Monodromy times ``x`` (2n,) or (2n, m).
-
-        Every stage's right-hand side on an interval is the interval's start x, so the mixed
-        ones are beta_i x: M and K act once, there is one banded solve per conjugate pair of
-        shifts, and only the journal rows of the stages and the end state are formed."""
+        """Monodromy times ``x`` (2n,) or (2n, m): per interval, one banded solve for all
+        kept shifts (:meth:`BandedIntervals.linear`) and the small journal systems."""
         x = np.asarray(x, dtype=float)
         vec = x.ndim == 1
         x = x.reshape(2 * self.n, -1)
-        n, cols, nb2 = self.n, self.cols, self.nb2
-        uniq = self._unique
-        jq, jsq, jv = self._jq, self._jsq, self._jv
-        m = x.shape[1]
-        u = len(uniq)
-        bu, bsu = self._bu, self._bsu
-        stacked = self._stacked
-        KM, c_qv, lin = self._KM, self._c_qv, self._lin
         for k in range(self.N):
-            KxMx = KM @ x
-            rhs = bu[:, None, None] * KxMx[None, n:] - bsu[:, None, None] * KxMx[None, :n]
-            y2 = stacked.solve(rhs.reshape(u * n, m)).reshape(u, n, m)
-            Yj = y2[:, cols].reshape(u, -1)  # (u, nb2 m)
-            stages = np.empty((self.d, 2, nb2 * m))
-            stages[:, 0] = np.outer(jq, x[cols].ravel()) + (jsq @ Yj).real
-            stages[:, 1] = (jv @ Yj).real
-            linear = (c_qv @ y2.reshape(u, -1)).real.reshape(2 * n, m)
-            # the real products last: numpy's complex matrix products (its OpenBLAS zgemm)
+            stages, end = self.maps.linear(x.T)
+            # the real product last: numpy's complex matrix products (its OpenBLAS zgemm)
             # leave the CPU in a state that makes the next LAPACK call of scipy's OpenBLAS,
             # the banded solve, some 8 times slower; a real product clears it
-            xn = self.Phi_F @ self._forces(k, stages.reshape(-1, m))
-            xn += lin * x
-            xn += linear
-            x = xn
+            x = end.T + self.Phi_F @ self._forces(k, stages.T)
         self.matvecs += 1
         return x.ravel() if vec else x
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics.system import DynamicSystem
-from .collocation import CollocationScheme, IntervalMaps, _butcher, _butcher_eig
+from .scheme import CollocationScheme, IntervalMaps, _butcher, _butcher_eig
 
 __all__ = ["RadauMonodromy"]
 

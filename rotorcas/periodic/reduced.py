@@ -38,9 +38,9 @@ from .._cache import cached_for
 from ..dynamics.reduction import FixedInterfaceBasis, fixed_interface_basis
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
-from .collocation import CollocationScheme
 from .first_order import FirstOrder
 from .monodromy import RadauMonodromy
+from .scheme import CollocationScheme
 
 __all__ = ["CUTOFF", "MAX_MODES", "MIN_MODES", "NEAR_BOUNDARY", "RESIDUAL_GUARD",
            "band_frequency", "reduced_multipliers", "reduced_system"]

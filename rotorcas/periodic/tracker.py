@@ -163,8 +163,8 @@ Warm = dict[str, dict[str, np.ndarray]]
 
 def branch_multipliers(ops: FourierOperators, U: np.ndarray, accurate: bool = False,
              warm: Warm | None = None) -> np.ndarray:
-    from .collocation import CollocationScheme
     from .multipliers import FLOQUET, floquet_multipliers, journal_coefficients
+    from .scheme import CollocationScheme
 
     period = 2 * np.pi / ops.w0
     coef = journal_coefficients(U)

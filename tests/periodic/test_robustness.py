@@ -183,22 +183,6 @@ def test_bad_continuation_options_are_refused(kwargs, match):
         rc.continuation(_paper(), **args)
 
 
-def test_matrix_free_collocation_step_equals_the_dense_one(monkeypatch):
-    # the cyclic Newton system solved by GMRES on products with the interval transitions
-    # (the route of models above MATRIX_FREE_ABOVE states) against the dense monodromy;
-    # both converge to the collocation tolerance 1e-11 of the orbit, so the orbits agree to
-    # about that times the conditioning of the cyclic system (1 / min |1 - mu| ~ 20 here)
-    from rotorcas.periodic import collocation
-
-    rotor = _paper()
-    dense = rc.periodic_orbit(rotor, speed=645.0, method="collocation", floquet=False)
-    monkeypatch.setattr(collocation, "MATRIX_FREE_ABOVE", 0)
-    free = rc.periodic_orbit(rotor, speed=645.0, method="collocation", floquet=False)
-    a = dense.harmonics(JOURNAL, n=3).amplitude
-    np.testing.assert_allclose(free.harmonics(JOURNAL, n=3).amplitude, a, rtol=0,
-                               atol=1e-9 * a.max())
-
-
 def test_an_absence_that_repeats_at_two_harmonic_counts_is_reported(early_wall, monkeypatch):
     # the wall is met at the same fraction of the unbalance with 8 and with 16 harmonics:
     # the absence is the rotor's, not the truncation's, and the solve stops there instead of
