@@ -73,7 +73,9 @@ class BandedIntervals(ForcedIntervals):
         wV = w @ Vu
         self._n, self._cols, self._u, self._su, self._beta = n, cols, len(kept), su, beta
         self._jq = np.real(Vu @ beta)
-        self._jsq, self._jv = Vu * su[None, :], Vu
+        self._j_stage = np.vstack([Vu * su[None, :], Vu])  # displacement, velocity rows
+        self._rhs_v = beta[:, None, None]
+        self._rhs_q = (beta * su)[:, None, None]
         self._c_qv = np.array([wV * su, wV])
         self._lin = np.concatenate([np.full(n, keep + float(np.real(wV @ beta))),
                                     np.full(n, keep)])
@@ -126,17 +128,16 @@ class BandedIntervals(ForcedIntervals):
         X = np.asarray(x, dtype=float).T
         n, cols, u, m = self._n, self._cols, self._u, X.shape[1]
         KqMv = self._KM @ X
-        rhs = (self._beta[:, None, None] * KqMv[None, n:]
-               - (self._beta * self._su)[:, None, None] * KqMv[None, :n])
-        y2 = self._lu.solve(rhs.reshape(u * n, m)).reshape(u, n, m)
-        Yj = y2[:, cols].reshape(u, -1)
-        stages = np.empty((self.d, 2, self.nb2 * m))
-        stages[:, 0] = np.outer(self._jq, X[cols].ravel()) + (self._jsq @ Yj).real
-        stages[:, 1] = (self._jv @ Yj).real
-        end = (self._c_qv @ y2.reshape(u, -1)).real.reshape(2 * n, m)
+        rhs = self._rhs_v * KqMv[None, n:] - self._rhs_q * KqMv[None, :n]
+        y2 = self._lu.solve(rhs.reshape(u * n, m)).reshape(u, n * m)
+        # stage journal rows: (d, 2, nb2, m) as (2 d, nb2 m), the displacement rows taking
+        # the start state besides
+        S = (self._j_stage @ y2.reshape(u, n, m)[:, cols].reshape(u, -1)).real
+        S[: self.d] += np.outer(self._jq, X[cols])
+        stages = S.reshape(2, self.d, self.nb2, m).transpose(1, 0, 2, 3).reshape(-1, m)
+        end = (self._c_qv @ y2).real.reshape(2 * n, m)
         end += self._lin[:, None] * X
-        CPx = stages.reshape(self.d, 2, self.nb2, m).reshape(-1, m)
-        return CPx.T, end.T
+        return stages.T, end.T
 
     @functools.cached_property
     def _dense(self) -> tuple[np.ndarray, np.ndarray]:

@@ -199,17 +199,18 @@ def solve_collocation(
     tol: float = 1e-11,
     max_iter: int = 50,
     journal_states: Callable[[np.ndarray], np.ndarray] | None = None,
-    monodromy: bool = False,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, int, ForcedIntervals]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, ForcedIntervals]:
     """Periodic collocation solution from the boundary-state guess ``x0`` (N, 2n).
 
     ``journal_states(t)``, optional: the guess's journal states (u, u') at times t,
     (len(t), 2 nb2), the first iterate of the stage unknowns (without it, the linear
     prediction from x0, which ignores the film and can lie outside the bore).
 
-    Returns ``(x, Y, monodromy, iterations, operators)``: boundary states (N, 2n), journal
-    states at the collocation points (N, d, 2 nb2), and the monodromy of the converged
-    orbit if ``monodromy`` (else None).  The Newton step's cyclic system
+    Returns ``(x, Y, Jf, iterations, operators)``: boundary states (N, 2n), journal
+    states at the collocation points (N, d, 2 nb2) and the film Jacobians there
+    (N, d, nb2, 2 nb2), from which ``operators.monodromy(Jf)`` is the monodromy of the
+    converged orbit and :func:`~rotorcas.periodic.multipliers.floquet_multipliers` its
+    multipliers.  The Newton step's cyclic system
     dx_{k+1} = G_k dx_k + r_k, dx_N = dx_0 is solved through the dense monodromy for small
     models and matrix-free above :data:`MATRIX_FREE_ABOVE` states (GMRES on
     (I - M) dx_0 = s, the products with G_k = Phi_x + Phi_F W_k CP taken without forming
@@ -222,12 +223,10 @@ def solve_collocation(
         Y0 = np.asarray(journal_states(ops.tau), dtype=float).reshape(N, d, 2 * nb2)
         joint = _joint_newton(ops, x, Y0, tol)
         if joint is not None:
-            x, Y, Jf, it = joint
-            return x, Y, ops.monodromy(Jf) if monodromy else None, it, ops
+            return (*joint[:3], joint[3], ops)
     else:
         Y0 = None
-    x, Y, Jf, it = _nested_newton(ops, x, Y0, tol, max_iter)
-    return x, Y, ops.monodromy(Jf) if monodromy else None, it, ops
+    return (*_nested_newton(ops, x, Y0, tol, max_iter), ops)
 
 
 #: Newton iterations of the joint (x, Y) solve from a good start before the nested one
@@ -345,7 +344,7 @@ def _cyclic_step(ops: ForcedIntervals, Jf: np.ndarray, r: np.ndarray, target: fl
         for k in range(N):
             s = G(k, s) + r[k]
         A = LinearOperator((n2, n2), matvec=one_minus_m, dtype=float)
-        rtol = float(np.clip(0.1 * target / max(np.abs(r).max(), 1e-300), 1e-12, 1e-3))
+        rtol = float(np.clip(0.1 * target / max(np.abs(r).max(), 1e-300), 1e-12, 0.1))
         dx0, info = gmres(A, s, rtol=rtol, atol=0.0, restart=GMRES_RESTART, maxiter=2)
         if info == 0 and np.all(np.isfinite(dx0)):
             return _recurse(G, dx0, r)

@@ -108,11 +108,12 @@ def periodic_orbit(
         "fourier" only: damped Newton (the default) or Ipopt on the same equations with the
         journals bounded inside their clearance.
     floquet : bool
-        Compute the Floquet multipliers (Radau IIA, 16 intervals of degree 6 per period; the
-        moduli of the leading multipliers are then accurate to about 1e-8): all of them from
-        the dense monodromy for a small model, the 12 of largest modulus by Arnoldi on the
-        matrix-free monodromy from 60 reduced coordinates (:mod:`rotorcas.periodic.floquet`).
-        Without them ``stable`` is None (unknown).
+        Compute the Floquet multipliers (Radau IIA, 16 intervals of degree 6 per period
+        whatever the method; the moduli of the leading multipliers are then accurate to
+        about 1e-8 at the paper's speeds, 3e-6 on the train at 0.2x its first critical, where
+        the period is long): all of them from the dense monodromy for a small model, the 12 of
+        largest modulus by Arnoldi on the matrix-free monodromy from 60 reduced coordinates
+        (:mod:`rotorcas.periodic.floquet`).  Without them ``stable`` is None (unknown).
     equilibrium : StaticSolution, optional
         Reuse a static solution of the same speed.
     guess : PeriodicOrbit, optional
@@ -254,10 +255,13 @@ def periodic_orbit(
             : scheme.intervals // 2 + 1]
         if scheme.intervals % 2 == 0:  # the Nyquist bin is not a harmonic of the series
             coefficients = coefficients[:-1]
-        coef = (coefficients @ system.E.T).T
-        info.update(iterations=it, scheme=scheme, monodromy_scheme=scheme)
+        coef = _significant((coefficients @ system.E.T).T, harmonic_tol)
+        info.update(iterations=it, scheme=scheme)
         samples = None
     if floquet:
+        # both methods on the same discretisation of the variational equation, independent
+        # of the solve's mesh: at 62 rad/s on the train the leading modulus of the
+        # collocation's own 40 x 4 mesh is 1.7e-5 off the converged value, FLOQUET's 2.5e-6
         mu = floquet_multipliers(system, period, coef,
                                  CollocationScheme(FLOQUET.intervals * k, FLOQUET.degree,
                                                    FLOQUET.points),
@@ -298,6 +302,18 @@ def _evidence(absent: OrbitAbsent) -> np.ndarray:
     except (ConvergenceError, ModelError, np.linalg.LinAlgError, ArithmeticError):
         return np.zeros(0, complex)
     return mu if np.all(np.isfinite(mu)) else np.zeros(0, complex)
+
+
+def _significant(coef: np.ndarray, harmonic_tol: float) -> np.ndarray:
+    """The journal coefficients (nb2, H + 1) up to the highest harmonic above
+    ``harmonic_tol`` of the largest: a mesh of N intervals resolves N / 2 harmonics, most of
+    them round-off, and the Floquet reduction keeps modes up to a multiple of the highest
+    harmonic it is given."""
+    amp = np.abs(coef[:, 1:]).max(axis=0) if coef.shape[0] else np.zeros(0)
+    if not amp.size or amp.max() == 0.0:
+        return coef[:, :2]
+    top = int(np.nonzero(amp > harmonic_tol * amp.max())[0].max()) + 1
+    return coef[:, : top + 1]
 
 
 def _resample(coef: np.ndarray, w0: float, N: int) -> np.ndarray:
