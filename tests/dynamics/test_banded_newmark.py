@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-import rotorcas.dynamics as dyn
+import rotorcas.dynamics.transient as transient
 from rotorcas.dynamics import dynamic_system, integrate
 from rotorcas.dynamics.newmark import use_banded
 
@@ -27,7 +27,7 @@ def test_banded_newmark_matches_the_compiled_steps(monkeypatch, name, speed, non
     system = dynamic_system(rotor, speed, nonlinearity)
     sims = {}
     for banded in (False, True):
-        monkeypatch.setattr(dyn, "use_banded", lambda s, b=banded: b)
+        monkeypatch.setattr(transient, "use_banded", lambda s, b=banded: b)
         sims[banded] = integrate(system, 400 * 5e-5, 5e-5, chunk=150)
     a, b = sims[False], sims[True]
     assert (a.stats["newmark"], b.stats["newmark"]) == ("compiled", "banded")
