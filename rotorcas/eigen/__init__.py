@@ -1,2 +1,36 @@
-"""The implementation behind :mod:`rotorcas.eigen`: modes and stability, Campbell diagrams,
-undamped critical-speed maps."""
+"""Modes and stability, Campbell diagrams and undamped critical-speed maps.
+
+``rc.modal(rotor, speed)`` (:mod:`rotorcas.eigen.modes`) solves the damped gyroscopic
+eigenproblem in the constraint-reduced coordinates (every root with its round-off bound,
+:mod:`rotorcas.eigen.roots`, or the lowest ones by shift-invert Arnoldi) and judges
+stability on every root; where only the lowest roots are computed, the proof that the
+others cannot grow (:mod:`rotorcas.eigen.certify`) decides, or the verdict is None.
+``rc.campbell(rotor, speeds)`` (:mod:`rotorcas.eigen.campbell`) tracks the branches over
+speed (refined between grid speeds by :mod:`rotorcas.eigen.refine`) with their critical
+speeds and instability onsets; ``rc.critical_speed_map`` (:mod:`rotorcas.eigen.ucs`) maps
+the undamped natural frequencies against support stiffness.
+
+The function ``campbell`` is not handed on here: ``rotorcas.eigen.campbell`` is its module
+(a function of that name would hide it).  Call it as ``rc.campbell`` or
+``rotorcas.eigen.campbell.campbell``.
+"""
+
+from .campbell import Campbell, CriticalSpeed, InstabilityOnset
+from .certify import faster_roots_cannot_grow
+from .modes import STABILITY_TOL, Modes, linear_system, lowest_modes, modal, rigid_body_count
+from .ucs import CriticalSpeedMap, critical_speed_map
+
+__all__ = [
+    "STABILITY_TOL",
+    "Campbell",
+    "CriticalSpeed",
+    "CriticalSpeedMap",
+    "InstabilityOnset",
+    "Modes",
+    "critical_speed_map",
+    "faster_roots_cannot_grow",
+    "linear_system",
+    "lowest_modes",
+    "modal",
+    "rigid_body_count",
+]
