@@ -18,14 +18,16 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import ModelError
+from .components import CouplingSpec, MisalignmentSpec, ShaftLine, ShaftSpec, SupportSpec
 from .elements import disk_matrices, section, shaft_element
-from .rotor import Rotor
+from .material import Material
+from .stations import STATION_TOL as _TOL
+from .stations import nearest_node_message, shaft_stations
 
 __all__ = ["DOF_NAMES", "BearingRecord", "CouplingRecord", "Model", "SupportRecord",
-           "UnbalanceRecord", "assemble", "nearest_node_message", "shaft_stations"]
+           "UnbalanceRecord", "assemble"]
 
 DOF_NAMES = ("y", "z", "rot_y", "rot_z")
-_TOL = 1e-9
 
 
 class BearingRecord(NamedTuple):
@@ -60,24 +62,6 @@ class CouplingRecord(NamedTuple):
     left: int
     right: int
     driven: int
-
-
-def shaft_stations(rotor: Rotor) -> np.ndarray:
-    """Sorted unique stations of all shafts (the shaft nodes), m."""
-    if not rotor.shafts:
-        return np.zeros(0)
-    st = np.sort(np.concatenate([np.asarray(s.stations) for s in rotor.shafts]))
-    keep = np.concatenate([[True], np.diff(st) > _TOL])
-    return st[keep]
-
-
-def nearest_node_message(nodes: np.ndarray, x: float) -> str:
-    """'no node there; nearest nodes at a and b m' for an error message."""
-    if nodes.size == 0:
-        return "there are no shaft nodes yet; add the shafts first"
-    order = np.argsort(np.abs(nodes - x))[:2]
-    near = " and ".join(f"{nodes[i]:g}" for i in sorted(order))
-    return f"no shaft node there; the nearest nodes are at {near} m"
 
 
 @dataclass(frozen=True)
@@ -242,15 +226,63 @@ class Model:
         return replace(self, offsets=np.asarray(offsets, dtype=float).reshape(self.offsets.shape))
 
 
+class _Nodes(NamedTuple):
+    """The model's nodes in axial order: the shaft stations and three per coupling."""
+
+    x: np.ndarray
+    kind: tuple[str, ...]
+    stations: np.ndarray
+    #: node index of each station (first) and of each coupling's three nodes (then)
+    position: dict[int, int]
+
+    def at(self, xs: float, what: str) -> int:
+        """The node of the shaft station ``xs``; a ModelError naming ``what`` if none."""
+        i = int(np.argmin(np.abs(self.stations - xs)))
+        if abs(self.stations[i] - xs) > _TOL:
+            raise ModelError(f"{what} at x={xs:g} m: {nearest_node_message(self.stations, xs)}")
+        return self.position[i]
+
+    def coupling(self, ci: int) -> tuple[int, int, int]:
+        """The CLH right, CRH left and CRH right nodes of coupling ``ci`` (axial order)."""
+        first = self.stations.size + 3 * ci
+        return self.position[first], self.position[first + 1], self.position[first + 2]
+
+
+def _nodes(stations: np.ndarray, couplings: list[CouplingSpec]) -> _Nodes:
+    """Shaft stations, plus three nodes per coupling (CLH right, CRH left, CRH right)."""
+    keys: list[tuple[float, int, int]] = [(float(s), 1, 0) for s in stations]
+    kinds = ["shaft"] * stations.size
+    for c in couplings:
+        xm = c.x + c.length / 2
+        keys += [(xm, 0, 0), (xm, 0, 1), (c.x_end, 0, 2)]
+        kinds += ["coupling"] * 3
+    order = sorted(range(len(keys)), key=lambda i: keys[i])
+    return _Nodes(x=np.array([keys[i][0] for i in order]),
+                  kind=tuple(kinds[i] for i in order), stations=stations,
+                  position={old: new for new, old in enumerate(order)})
+
+
 class _Assembler:
-    def __init__(self, n_dofs: int) -> None:
-        self.n = n_dofs
+    def __init__(self, x: np.ndarray, material: Material, beam: str) -> None:
+        self.x, self.material, self.beam_theory = x, material, beam
+        self.n = 4 * x.size
         self.parts: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {
             k: [] for k in ("M", "K", "C", "G", "Ks")
         }
 
     def add(self, which: str, dofs: np.ndarray, mat: np.ndarray) -> None:
         self.parts[which].append((np.asarray(dofs), np.asarray(mat, dtype=float)))
+
+    def beam(self, n1: int, n2: int, d: float, di: float, material: Material | None) -> None:
+        """A shaft element between nodes n1 and n2 (the rotor's material unless given)."""
+        m = material or self.material
+        L = self.x[n2] - self.x[n1]
+        Me, Ke, Ge = shaft_element(L, m.E, m.G, m.rho, section(d, di, m.nu), self.beam_theory)
+        dofs = _node_dofs(n1, n2)
+        self.add("M", dofs, Me)
+        self.add("K", dofs, Ke)
+        self.add("Ks", dofs, Ke)
+        self.add("G", dofs, Ge)
 
     def matrix(self, which: str) -> sp.csr_matrix:
         rows, cols, vals = [], [], []
@@ -271,99 +303,19 @@ def _node_dofs(*nodes: int) -> np.ndarray:
     return np.concatenate([4 * n + np.arange(4) for n in nodes])
 
 
-def assemble(rotor: Rotor) -> Model:
+def assemble(rotor: ShaftLine) -> Model:
     """Build the global matrices and constraints of ``rotor``."""
-    stations = shaft_stations(rotor)
+    stations = shaft_stations(rotor.shafts)
     if stations.size == 0:
         raise ModelError("the rotor has no shaft; add one with rotor.shaft(stations, diameter)")
     couplings = sorted(rotor.couplings, key=lambda c: c.x)
-
-    # Nodes: shaft stations, plus three coupling nodes (CLH right, CRH left, CRH right).
-    keys: list[tuple[float, int, int]] = [(float(s), 1, 0) for s in stations]
-    kinds = ["shaft"] * stations.size
-    for c in couplings:
-        xm = c.x + c.length / 2
-        keys += [(xm, 0, 0), (xm, 0, 1), (c.x_end, 0, 2)]
-        kinds += ["coupling"] * 3
-    order = sorted(range(len(keys)), key=lambda i: keys[i])
-    x = np.array([keys[i][0] for i in order])
-    node_kind = tuple(kinds[i] for i in order)
-    position = {old: new for new, old in enumerate(order)}
-    shaft_node = {i: position[i] for i in range(stations.size)}
-
-    def at_station(xs: float, what: str) -> int:
-        i = int(np.argmin(np.abs(stations - xs)))
-        if abs(stations[i] - xs) > _TOL:
-            raise ModelError(f"{what} at x={xs:g} m: {nearest_node_message(stations, xs)}")
-        return shaft_node[i]
-
-    asm = _Assembler(4 * x.size)
-    mat = rotor.material
-
-    def beam(n1: int, n2: int, d: float, di: float, material: Any) -> None:
-        m = material or mat
-        L = x[n2] - x[n1]
-        Me, Ke, Ge = shaft_element(L, m.E, m.G, m.rho, section(d, di, m.nu), rotor.beam)
-        dofs = _node_dofs(n1, n2)
-        asm.add("M", dofs, Me)
-        asm.add("K", dofs, Ke)
-        asm.add("Ks", dofs, Ke)
-        asm.add("G", dofs, Ge)
-
-    for s in rotor.shafts:
-        nodes = [at_station(xs, "shaft station") for xs in s.stations]
-        for a, b in itertools.pairwise(nodes):
-            for c in couplings:
-                if x[a] < c.x_end - _TOL and x[b] > c.x + _TOL:
-                    raise ModelError(
-                        f"shaft element {x[a]:g}-{x[b]:g} m overlaps the coupling at "
-                        f"{c.x:g}-{c.x_end:g} m; end the driving shaft at the coupling's station "
-                        "and start the driven shaft at its end"
-                    )
-            beam(a, b, s.diameter, s.inner_diameter, s.material)
-
-    ties, tie_coupling, coupling_nodes = [], [], []
-    for ci, c in enumerate(couplings):
-        left = at_station(c.x, f"coupling at x={c.x:g}: its driving shaft end")
-        driven = at_station(c.x_end, f"coupling at x={c.x:g}: its driven shaft start")
-        b_, c_, d_ = (position[stations.size + 3 * ci + k] for k in range(3))
-        beam(left, b_, c.diameter, c.inner_diameter, c.material)
-        beam(c_, d_, c.diameter, c.inner_diameter, c.material)
-        kcf = np.diag([c.k_shear[0], c.k_shear[1], c.k_rot[0], c.k_rot[1]])
-        Kcf = np.block([[kcf, -kcf], [-kcf, kcf]])
-        asm.add("K", _node_dofs(b_, c_), Kcf)
-        asm.add("Ks", _node_dofs(b_, c_), Kcf)
-        for k in range(4):
-            ties.append((4 * d_ + k, 4 * driven + k))
-            tie_coupling.append(ci)
-        coupling_nodes.append(CouplingRecord(c.x, left, d_, driven))
-
-    for dk in rotor.disks:
-        Md, Gd = disk_matrices(dk.mass, dk.Ip, dk.Id)
-        dofs = _node_dofs(at_station(dk.x, "disk"))
-        asm.add("M", dofs, Md)
-        asm.add("G", dofs, Gd)
-    for pm in rotor.point_masses:
-        asm.add("M", _node_dofs(at_station(pm.x, "point_mass")), np.diag([pm.mass] * 2 + [0.0] * 2))
-    for spr in rotor.springs:
-        dofs = _node_dofs(at_station(spr.x, "spring"))
-        asm.add("K", dofs, _blk(spr.K, spr.k_rot))
-        asm.add("C", dofs, _blk(spr.C, spr.c_rot))
-
-    fixed = []
-    supports = []
-    for sup in sorted(rotor.supports, key=lambda s: s.x):
-        n = at_station(sup.x, "support")
-        fixed += list(4 * n + np.arange(4 if sup.kind == "clamped" else 2))
-        supports.append(SupportRecord(n, sup.x, sup.kind))
-    fixed_arr = np.unique(np.array(fixed, dtype=int))
-
-    offsets = np.zeros(len(ties))
-    for mis in rotor.misalignments:
-        at = next((i for i, c in enumerate(couplings) if abs(c.x - mis.x) < _TOL), None)
-        if at is None:
-            raise ModelError(f"misalignment at x={mis.x:g} m: there is no coupling there")
-        offsets[4 * at : 4 * at + 4] = mis.offsets
+    nodes = _nodes(stations, couplings)
+    asm = _Assembler(nodes.x, rotor.material, rotor.beam)
+    _add_shafts(asm, nodes, rotor.shafts, couplings)
+    ties, tie_coupling, coupling_records = _add_couplings(asm, nodes, couplings)
+    _add_masses_and_springs(asm, nodes, rotor)
+    fixed, supports = _supports(nodes, rotor.supports)
+    offsets = _offsets(couplings, rotor.misalignments, len(ties))
 
     M = asm.matrix("M")
     K = asm.matrix("K")
@@ -373,30 +325,108 @@ def assemble(rotor: Rotor) -> Model:
     ez = np.zeros(M.shape[0])
     ez[1::4] = 1.0
     bearings = tuple(
-        BearingRecord(at_station(b.x, "bearing"), float(b.x), b.model) for b in rotor.bearings
+        BearingRecord(nodes.at(b.x, "bearing"), float(b.x), b.model) for b in rotor.bearings
     )
     unb = tuple(
-        UnbalanceRecord(at_station(u.x, "unbalance"), float(u.me), float(u.phase))
+        UnbalanceRecord(nodes.at(u.x, "unbalance"), float(u.me), float(u.phase))
         for u in rotor.unbalances
     )
     return Model(
-        x=x,
-        node_kind=node_kind,
+        x=nodes.x,
+        node_kind=nodes.kind,
         M=M,
         K=K,
         C=sp.csr_matrix(C),
         G=asm.matrix("G"),
         K_structure=Ks,
         gravity_load=-rotor.gravity * (M @ ez),
-        fixed=fixed_arr,
+        fixed=fixed,
         ties=np.array(ties, dtype=int).reshape(-1, 2),
         offsets=offsets,
         tie_coupling=np.array(tie_coupling, dtype=int),
         bearings=bearings,
         unbalances=unb,
-        supports=tuple(supports),
-        couplings=tuple(coupling_nodes),
+        supports=supports,
+        couplings=tuple(coupling_records),
     )
+
+
+def _add_shafts(asm: _Assembler, nodes: _Nodes, shafts: tuple[ShaftSpec, ...],
+                couplings: list[CouplingSpec]) -> None:
+    """Every shaft's elements; none may reach into a coupling."""
+    x = nodes.x
+    for s in shafts:
+        ids = [nodes.at(xs, "shaft station") for xs in s.stations]
+        for a, b in itertools.pairwise(ids):
+            for c in couplings:
+                if x[a] < c.x_end - _TOL and x[b] > c.x + _TOL:
+                    raise ModelError(
+                        f"shaft element {x[a]:g}-{x[b]:g} m overlaps the coupling at "
+                        f"{c.x:g}-{c.x_end:g} m; end the driving shaft at the coupling's station "
+                        "and start the driven shaft at its end"
+                    )
+            asm.beam(a, b, s.diameter, s.inner_diameter, s.material)
+
+
+def _add_couplings(asm: _Assembler, nodes: _Nodes, couplings: list[CouplingSpec]
+                   ) -> tuple[list[tuple[int, int]], list[int], list[CouplingRecord]]:
+    """Each coupling's two hub halves and flexible part (eq. 1-2: its CRH right node tied
+    to the driven shaft's first node): (tie DOF pairs, coupling of each tie, records)."""
+    ties, tie_coupling, records = [], [], []
+    for ci, c in enumerate(couplings):
+        left = nodes.at(c.x, f"coupling at x={c.x:g}: its driving shaft end")
+        driven = nodes.at(c.x_end, f"coupling at x={c.x:g}: its driven shaft start")
+        b_, c_, d_ = nodes.coupling(ci)
+        asm.beam(left, b_, c.diameter, c.inner_diameter, c.material)
+        asm.beam(c_, d_, c.diameter, c.inner_diameter, c.material)
+        kcf = np.diag([c.k_shear[0], c.k_shear[1], c.k_rot[0], c.k_rot[1]])
+        Kcf = np.block([[kcf, -kcf], [-kcf, kcf]])
+        asm.add("K", _node_dofs(b_, c_), Kcf)
+        asm.add("Ks", _node_dofs(b_, c_), Kcf)
+        for k in range(4):
+            ties.append((4 * d_ + k, 4 * driven + k))
+            tie_coupling.append(ci)
+        records.append(CouplingRecord(c.x, left, d_, driven))
+    return ties, tie_coupling, records
+
+
+def _add_masses_and_springs(asm: _Assembler, nodes: _Nodes, rotor: ShaftLine) -> None:
+    """Disks, point masses and the springs to ground, each at its node."""
+    for dk in rotor.disks:
+        Md, Gd = disk_matrices(dk.mass, dk.Ip, dk.Id)
+        dofs = _node_dofs(nodes.at(dk.x, "disk"))
+        asm.add("M", dofs, Md)
+        asm.add("G", dofs, Gd)
+    for pm in rotor.point_masses:
+        asm.add("M", _node_dofs(nodes.at(pm.x, "point_mass")), np.diag([pm.mass] * 2 + [0.0] * 2))
+    for spr in rotor.springs:
+        dofs = _node_dofs(nodes.at(spr.x, "spring"))
+        asm.add("K", dofs, _blk(spr.K, spr.k_rot))
+        asm.add("C", dofs, _blk(spr.C, spr.c_rot))
+
+
+def _supports(nodes: _Nodes, supports: tuple[SupportSpec, ...]
+              ) -> tuple[np.ndarray, tuple[SupportRecord, ...]]:
+    """The DOFs the rigid supports fix, and their records in axial order."""
+    fixed = []
+    records = []
+    for sup in sorted(supports, key=lambda s: s.x):
+        n = nodes.at(sup.x, "support")
+        fixed += list(4 * n + np.arange(4 if sup.kind == "clamped" else 2))
+        records.append(SupportRecord(n, sup.x, sup.kind))
+    return np.unique(np.array(fixed, dtype=int)), tuple(records)
+
+
+def _offsets(couplings: list[CouplingSpec], misalignments: tuple[MisalignmentSpec, ...],
+             n_ties: int) -> np.ndarray:
+    """The misalignment offset b of every tie (four per coupling, zero where aligned)."""
+    offsets = np.zeros(n_ties)
+    for mis in misalignments:
+        at = next((i for i, c in enumerate(couplings) if abs(c.x - mis.x) < _TOL), None)
+        if at is None:
+            raise ModelError(f"misalignment at x={mis.x:g} m: there is no coupling there")
+        offsets[4 * at : 4 * at + 4] = mis.offsets
+    return offsets
 
 
 def _blk(trans: np.ndarray, rot: float) -> np.ndarray:

@@ -1,7 +1,8 @@
 """The Rotor builder: describe a shaft line by axial position, one call per component.
 
 The builder only records what it is told (in the order of the calls, so that a problem file
-can mirror it); :func:`rotorcas.model.assemble` turns the record into matrices.  Every call
+can mirror it, as the records of :mod:`rotorcas.model.components`);
+:func:`rotorcas.model.assemble` turns the record into matrices.  Every call
 validates its own arguments at once; whether a station has a node is checked as soon as the
 shafts that could carry it exist, and again at assembly.
 """
@@ -10,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -27,11 +28,21 @@ from ._checks import (
 from ._checks import material as _material
 from ._checks import station as _station
 from ._checks import within as _range
+from .assembly import Model, assemble
+from .components import (
+    BearingSpec,
+    CouplingSpec,
+    DiskSpec,
+    MisalignmentSpec,
+    PointMassSpec,
+    ShaftSpec,
+    SpringSpec,
+    SupportSpec,
+    UnbalanceSpec,
+)
 from .elements import BEAMS
 from .material import STEEL, Material
-
-if TYPE_CHECKING:
-    from .assembly import Model
+from .stations import nearest_node_message, shaft_stations
 
 __all__ = [
     "BearingSpec",
@@ -47,128 +58,6 @@ __all__ = [
 ]
 
 SUPPORTS = ("clamped", "pinned")
-
-
-@dataclass(frozen=True)
-class ShaftSpec:
-    """A run of shaft elements between consecutive stations (m)."""
-
-    stations: tuple[float, ...]
-    diameter: float
-    inner_diameter: float = 0.0
-    material: Material | None = None
-
-
-@dataclass(frozen=True)
-class CouplingSpec:
-    """The paper's coupling (section 2.2) starting at station ``x``.
-
-    Coupling left half (CLH) from x to x + length/2 and right half (CRH) from there to
-    x + length, both short beams of the hub ``diameter``; between them the flexible part CF:
-    shear springs ``k_shear`` (N/m, in Y and Z) and rotational springs ``k_rot`` (N m/rad,
-    about Y and Z) with no translation-rotation coupling.  The driven shaft must start at
-    x + length; its first node is tied to the CRH right node by P^T D = b (b = offsets).
-    """
-
-    x: float
-    k_shear: tuple[float, float]
-    k_rot: tuple[float, float]
-    length: float = 0.04
-    diameter: float = 0.06
-    inner_diameter: float = 0.0
-    material: Material | None = None
-
-    @property
-    def x_end(self) -> float:
-        """Station of the driven shaft's first node, m."""
-        return self.x + self.length
-
-
-@dataclass(frozen=True)
-class DiskSpec:
-    """A rigid disk: mass (kg), polar and diametral inertia (kg m^2)."""
-
-    x: float
-    mass: float
-    Ip: float
-    Id: float
-
-
-@dataclass(frozen=True)
-class PointMassSpec:
-    """A concentrated translational mass, kg."""
-
-    x: float
-    mass: float
-
-
-@dataclass(frozen=True)
-class SupportSpec:
-    """A rigid support: ``clamped`` fixes translations and rotations, ``pinned`` translations."""
-
-    x: float
-    kind: str
-
-
-@dataclass(frozen=True)
-class SpringSpec:
-    """A linear spring-damper to ground: 8 translational coefficients, optional rotational."""
-
-    x: float
-    kyy: float = 0.0
-    kyz: float = 0.0
-    kzy: float = 0.0
-    kzz: float = 0.0
-    cyy: float = 0.0
-    cyz: float = 0.0
-    czy: float = 0.0
-    czz: float = 0.0
-    k_rot: float = 0.0
-    c_rot: float = 0.0
-
-    @property
-    def K(self) -> np.ndarray:
-        """Translational stiffness [[kyy, kyz], [kzy, kzz]], N/m."""
-        return np.array([[self.kyy, self.kyz], [self.kzy, self.kzz]])
-
-    @property
-    def C(self) -> np.ndarray:
-        """Translational damping [[cyy, cyz], [czy, czz]], N s/m."""
-        return np.array([[self.cyy, self.cyz], [self.czy, self.czz]])
-
-
-@dataclass(frozen=True)
-class BearingSpec:
-    """An oil-film bearing at station ``x``; ``model`` computes the film force."""
-
-    x: float
-    model: Any
-
-
-@dataclass(frozen=True)
-class UnbalanceSpec:
-    """Unbalance ``me`` (kg m) at angle ``phase`` (rad, from +Y towards +Z at t = 0)."""
-
-    x: float
-    me: float
-    phase: float = 0.0
-
-
-@dataclass(frozen=True)
-class MisalignmentSpec:
-    """Offsets of the coupling at ``x``: CRH right node = driven shaft first node + offset.
-
-    ``parallel`` = (y, z) in m, ``angular`` = (rot_y, rot_z) in rad (eq. 1-2).
-    """
-
-    x: float
-    parallel: tuple[float, float] = (0.0, 0.0)
-    angular: tuple[float, float] = (0.0, 0.0)
-
-    @property
-    def offsets(self) -> np.ndarray:
-        """The four offsets in DOF order (y, z, rot_y, rot_z)."""
-        return np.array([*self.parallel, *self.angular], dtype=float)
 
 
 def _pair(name: str, value: float | Sequence[float]) -> tuple[float, float]:
@@ -487,8 +376,6 @@ class Rotor:
     def model(self) -> Model:
         """The assembled model (built on first use, rebuilt after any change)."""
         if self._model is None:
-            from .assembly import assemble
-
             # the builder checks each journal as it comes; this catches records set directly
             for b in self.bearing_specs:
                 check_journal(b.x, b.model, self.shafts, self.couplings)
@@ -521,12 +408,8 @@ class Rotor:
         """Fail early when the shafts that would carry ``x`` already exist and have no node."""
         if not self.shafts:
             return
-        from .assembly import shaft_stations
-
-        nodes = shaft_stations(self)
+        nodes = shaft_stations(self.shafts)
         if nodes.size and nodes[0] - 1e-9 <= x <= nodes[-1] + 1e-9:
-            from .assembly import nearest_node_message
-
             if np.min(np.abs(nodes - x)) > 1e-9:
                 raise ModelError(f"{what} at x={x:g} m: {nearest_node_message(nodes, x)}")
 
