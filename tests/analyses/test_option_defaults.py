@@ -31,3 +31,25 @@ def test_option_defaults_equal_the_functions(name):
         if isinstance(value, float | int | str | bool | type(None)) and value != p.default:
             differ[f.name] = (value, p.default)
     assert not differ, f"{name}: option default vs function default {differ}"
+
+
+def test_integrate_states_the_same_defaults_as_simulate_and_its_options():
+    # integrate is simulate without the system build: it repeats the integration options'
+    # defaults, which the analysis test above does not see (integrate is no analysis)
+    from rotorcas.analyses.simulate import SimulateOptions
+    from rotorcas.dynamics import integrate, simulate
+
+    options = {f.name: f.default for f in dataclasses.fields(SimulateOptions)
+               if f.default is not dataclasses.MISSING}
+    of_simulate = inspect.signature(simulate).parameters
+    of_integrate = {name: p.default for name, p in inspect.signature(integrate).parameters.items()
+                    if p.default is not _EMPTY}
+    shared = set(options) & set(of_integrate)
+    # the integration options, every one of which integrate takes
+    assert shared == {"method", "x0", "rtol", "atol", "newton_iterations", "revolutions",
+                      "steady_tol", "chunk", "max_steps"}
+    differ = {k: (options[k], of_integrate[k]) for k in shared if options[k] != of_integrate[k]}
+    assert not differ, f"integrate: option default vs function default {differ}"
+    differ = {k: (of_simulate[k].default, v) for k, v in of_integrate.items()
+              if of_simulate[k].default != v}
+    assert not differ, f"simulate vs integrate defaults {differ}"
