@@ -20,17 +20,18 @@ load-deflection table (S*, eps0, gamma0) -> rational fits f1, f2 -> the approxim
 from .finite_bearing import CAVITATION, FiniteBearing
 from .fit import (
     FitResidual,
-    FittedBearing,
     LoadDeflectionFit,
     LoadDeflectionTable,
     fit_load_deflection,
     load_deflection,
     ocvirk_table,
 )
+from .fitted_bearing import FittedBearing
 from .geometry import Arc, Bore, Step
+from .journal_bearing import KINDS, JournalBearing
 from .protocol import FilmModel
 from .results import BearingCoefficients, Equilibrium, QuadraticStiffness, bar_transform
-from .short_bearing import KINDS, ShortBearing
+from .short_bearing import ShortBearing
 from .tabulated import TabulatedBearing
 
 __all__ = [
@@ -44,6 +45,7 @@ __all__ = [
     "FiniteBearing",
     "FitResidual",
     "FittedBearing",
+    "JournalBearing",
     "LoadDeflectionFit",
     "LoadDeflectionTable",
     "QuadraticStiffness",

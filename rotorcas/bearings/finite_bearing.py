@@ -10,10 +10,11 @@ from typing import cast
 import casadi as ca
 import numpy as np
 
+from .._schema import INT, LIST, STR, param
 from .._validate import choice, fmt
 from ..errors import ConvergenceError, ModelError
 from ._model import FilmForceModel
-from .geometry import Bore
+from .journal_bearing import JournalBearing
 from .reynolds import (
     FilmGrid,
     film_grid,
@@ -21,7 +22,6 @@ from .reynolds import (
     guembel_pressure_sx,
     reynolds_functions,
 )
-from .short_bearing import check_geometry, make_bore
 
 __all__ = ["CAVITATION", "FiniteBearing"]
 
@@ -30,7 +30,7 @@ _DEFAULT_GRID = {"gumbel": (72, 16), "reynolds": (48, 8)}
 
 
 @dataclass(frozen=True)
-class FiniteBearing(FilmForceModel):
+class FiniteBearing(JournalBearing):
     """Finite-length oil-film journal bearing: the isothermal Reynolds equation, solved on a grid.
 
     The same bores, dimensions and interface as :class:`~rotorcas.ShortBearing` (``force``,
@@ -46,7 +46,8 @@ class FiniteBearing(FilmForceModel):
     ----------
     kind, length, diameter, clearance, viscosity, pocket_start, pocket_extent, pocket_depth,
     preload, lobe_offset, lobe_start, eps_max
-        As for :class:`~rotorcas.ShortBearing`.
+        The bore and its lubricant, as for :class:`~rotorcas.ShortBearing`: the fields of
+        :class:`~rotorcas.bearings.JournalBearing`, the base of both.
     grid : (int, int), optional
         ``(n_theta, n_axial)``: cells around the bore (>= 12; each step of the bore must fall
         on a cell face, which any multiple of 12 does for the default pocket and lobes) and
@@ -73,24 +74,16 @@ class FiniteBearing(FilmForceModel):
     0.726
     """
 
-    kind: str
-    length: float
-    diameter: float
-    clearance: float
-    viscosity: float
-    pocket_start: float | None = None
-    pocket_extent: float | None = None
-    pocket_depth: float | None = None
-    preload: float | None = None
-    lobe_offset: float | None = None
-    lobe_start: float | None = None
-    eps_max: float = 0.98
-    grid: tuple[int, int] | None = None
-    cavitation: str = "gumbel"
-    lcp_iterations: int | None = None
+    grid: tuple[int, int] | None = param(
+        None, kind=LIST, help="[n_theta, n_axial]: cells around the bore, even intervals along "
+                              "it ((72, 16) for gumbel, (48, 8) for reynolds)")
+    cavitation: str = param("gumbel", kind=STR, help="gumbel (clipped full film) or reynolds "
+                                                     "(Swift-Stieber)")
+    lcp_iterations: int | None = param(
+        None, kind=INT, help="reynolds: active-set iterations unrolled (max(8, n_theta // 3))")
 
     def __post_init__(self) -> None:
-        check_geometry(self)
+        super().__post_init__()
         choice("cavitation", self.cavitation, CAVITATION)
         grid = _DEFAULT_GRID[self.cavitation] if self.grid is None else self.grid
         try:
@@ -117,31 +110,11 @@ class FiniteBearing(FilmForceModel):
             object.__setattr__(self, "lcp_iterations", int(it))
         film_grid(self.bore, n_theta, n_axial)  # a step off the cell faces raises here
 
-    @property
-    def radius(self) -> float:  # type: ignore[override]  # derived, as ShortBearing's
-        """Journal radius R = D/2, m."""
-        return 0.5 * self.diameter
-
-    @cached_property
-    def bore(self) -> Bore:
-        """The bore as circular arcs and steps (:class:`rotorcas.bearings.geometry.Bore`)."""
-        return make_bore(self)
-
     @cached_property
     def film_grid(self) -> FilmGrid:
         """Cell centres and faces around the bore, axial intervals."""
         n_theta, n_axial = cast(tuple[int, int], self.grid)  # set in __post_init__
         return film_grid(self.bore, n_theta, n_axial)
-
-    def h0(self, phi: np.ndarray) -> np.ndarray:
-        """Unloaded film thickness h0(phi) at angles phi (rad, from +Y towards +Z), m."""
-        return self.bore.h0(phi)
-
-    def fitted(self, fit):
-        """This bearing with its static force replaced by the fitted F-hat of ``fit``."""
-        from .fit import FittedBearing
-
-        return FittedBearing(self, fit)
 
     @cached_property
     def _reynolds(self) -> tuple[ca.Function, ca.Function, ca.Function]:

@@ -1,0 +1,196 @@
+"""The bored journal bearing: the fields every film model of a real bore shares.
+
+:class:`JournalBearing` is the base of :class:`~rotorcas.ShortBearing` and
+:class:`~rotorcas.FiniteBearing`: bore type, dimensions, lubricant, ``eps_max`` and the
+pocket and lobe keys, their checks and defaults, and what follows from them (``radius``,
+``bore``, ``h0``, ``fitted``).  A subclass adds its film's own fields and ``_force_sx``.
+
+Each field is declared once, with its problem-file kind, unit and help
+(:func:`rotorcas._schema.param`): the ``[[bearing]]`` keys of a problem file, the writer of
+:func:`rotorcas.save_problem` and the generated reference derive from these declarations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from .._schema import NUM, STR, param
+from .._validate import choice, finite, fmt, positive
+from ..errors import ModelError
+from ._model import FilmForceModel
+from .fit import LoadDeflectionFit
+from .fitted_bearing import FittedBearing
+from .geometry import Bore, cylindrical_bore, pocket_bore, three_lobe_bore
+
+__all__ = ["KINDS", "JournalBearing"]
+
+KINDS = ("cylindrical", "pocket", "three-lobe", "three-lobe-offset")
+
+_POCKET = ("pocket_start", "pocket_extent", "pocket_depth")
+_LOBE = ("preload", "lobe_offset", "lobe_start")
+_APPLIES = {
+    "cylindrical": (),
+    "pocket": _POCKET,
+    "three-lobe": _LOBE,
+    "three-lobe-offset": _LOBE,
+}
+
+
+@dataclass(frozen=True)
+class JournalBearing(FilmForceModel):
+    """A journal bearing of bore type ``kind``: the geometry and lubricant of every bored film.
+
+    Not a film model by itself: build a :class:`~rotorcas.ShortBearing` or a
+    :class:`~rotorcas.FiniteBearing`, which take these fields (in this order, first) and
+    add their own.
+
+    Parameters
+    ----------
+    kind : {"cylindrical", "pocket", "three-lobe", "three-lobe-offset"}
+        Bore type (:data:`KINDS`).
+    length : float
+        Axial length L, m.
+    diameter : float
+        Journal diameter D, m (R = D/2 in the forces).
+    clearance : float
+        delta: radius of the bore's reference circle minus the journal radius, m.  The
+        eccentricity ratio is ``|(y, z)| / delta`` for every bore type.
+    viscosity : float
+        Dynamic viscosity eta, Pa s.
+    pocket_start, pocket_extent, pocket_depth : float, optional
+        "pocket" only.  Recess over ``[pocket_start, pocket_start + pocket_extent]`` (rad, from
+        +Y towards +Z) with ``h0 = delta + pocket_depth`` there and ``h0 = delta`` on the land.
+        Defaults 30 deg, 120 deg and ``2 delta``: the recess occupies the upper half, and its
+        trailing edge, the pressure dam, sits at 150 deg, where its line force presses the
+        journal down and away (the stabilising preload of a pressure-dam bearing).
+    preload, lobe_offset, lobe_start : float, optional
+        Three-lobe kinds only.  Lobe i spans ``[lobe_start + i 120 deg, lobe_start + (i+1)
+        120 deg]`` and is a circular arc of pad clearance ``C_p = delta / (1 - m)``,
+        ``m = preload`` (``m = 1 - C_b/C_p``, ``C_b = delta``), centred at
+        ``o_i = -(C_p - delta) n(phi_min_i)``, so that ``h0 = C_p - (C_p - delta)
+        cos(phi - phi_min_i)`` reaches ``delta`` at ``phi_min_i = lobe start + lobe_offset 120
+        deg``.  Defaults: ``preload = 0.5``; ``lobe_offset = 0.5`` for "three-lobe" (h0
+        continuous at the joints) and ``0.75`` for "three-lobe-offset" (a common offset-pad
+        choice: each lobe converges over three quarters of its arc, then the film opens at the
+        next joint, a diverging step); ``lobe_start = 90 deg``, joints at 90, 210 and 330 deg so
+        that the bottom lobe is centred under a gravity load.  ``preload = 0`` gives the
+        cylindrical bore.
+    eps_max : float
+        Largest eccentricity ratio an equilibrium may reach (default 0.98): film theories
+        and any real bearing are out of their depth beyond; a load needing more raises
+        :class:`~rotorcas.ModelError`.
+
+    Notes
+    -----
+    Geometry keywords that do not apply to ``kind`` raise; those that do and are not given
+    take their defaults in ``__post_init__`` (so the instance shows the bore it models).
+
+    Examples
+    --------
+    >>> import rotorcas as rc
+    >>> brg = rc.ShortBearing("pocket", length=0.010, diameter=0.020, clearance=30e-6,
+    ...                       viscosity=0.03)
+    >>> isinstance(brg, JournalBearing), brg.radius, round(brg.pocket_depth / brg.clearance, 6)
+    (True, 0.01, 2.0)
+    >>> [round(float(h) * 1e6, 6) for h in brg.h0(np.radians([0.0, 90.0]))]   # land, recess
+    [30.0, 90.0]
+    """
+
+    kind: str = param(kind=STR, help="bore type: " + ", ".join(KINDS))
+    length: float = param(kind=NUM, unit="m", help="axial length L")
+    diameter: float = param(kind=NUM, unit="m", help="journal diameter D")
+    clearance: float = param(kind=NUM, unit="m",
+                             help="radial clearance delta of the bore's reference circle")
+    viscosity: float = param(kind=NUM, unit="Pa s", help="dynamic viscosity eta")
+    pocket_start: float | None = param(None, kind=NUM, unit="rad",
+                                       help='"pocket": leading edge of the recess (30 deg)')
+    pocket_extent: float | None = param(None, kind=NUM, unit="rad",
+                                        help='"pocket": angular extent of the recess (120 deg)')
+    pocket_depth: float | None = param(None, kind=NUM, unit="m",
+                                       help='"pocket": depth of the recess (2 clearance)')
+    preload: float | None = param(None, kind=NUM,
+                                  help="three-lobe kinds: preload m = 1 - C_b/C_p (0.5)")
+    lobe_offset: float | None = param(
+        None, kind=NUM, help="three-lobe kinds: thinnest film as a fraction of the lobe "
+                             "(0.5; 0.75 for three-lobe-offset)")
+    lobe_start: float | None = param(None, kind=NUM, unit="rad",
+                                     help="three-lobe kinds: start of the first lobe (90 deg)")
+    eps_max: float = param(0.98, kind=NUM,
+                           help="largest eccentricity ratio an equilibrium may reach")
+
+    def __post_init__(self) -> None:
+        if type(self) is JournalBearing:
+            raise TypeError("JournalBearing is the geometry shared by the film models; build "
+                            "a ShortBearing or a FiniteBearing")
+        choice("kind", self.kind, KINDS)
+        for name in ("length", "diameter", "clearance", "viscosity"):
+            object.__setattr__(self, name, positive(name, getattr(self, name)))
+        if self.clearance >= 0.5 * self.diameter:
+            raise ModelError(
+                f"clearance={fmt(self.clearance)} m must be smaller than the journal radius "
+                f"{fmt(0.5 * self.diameter)} m"
+            )
+        eps_max = finite("eps_max", self.eps_max)
+        if not 0.0 < eps_max < 1.0:
+            raise ModelError(f"eps_max must be in (0, 1), got {fmt(self.eps_max)}")
+        object.__setattr__(self, "eps_max", eps_max)
+        applies = _APPLIES[self.kind]
+        for name in _POCKET + _LOBE:
+            if name not in applies and getattr(self, name) is not None:
+                users = [k for k, v in _APPLIES.items() if name in v]
+                raise ModelError(
+                    f"{name}={fmt(getattr(self, name))} applies to kind {' or '.join(users)}, "
+                    f"not {self.kind!r}"
+                )
+        if self.kind == "pocket":
+            self._default("pocket_start", math.radians(30.0))
+            ext = self._default("pocket_extent", math.radians(120.0))
+            depth = self._default("pocket_depth", 2.0 * self.clearance)
+            if not 0.0 < ext < 2.0 * math.pi:
+                raise ModelError(f"pocket_extent must be in (0, 2 pi) rad, got {fmt(ext)}")
+            positive("pocket_depth", depth)
+        elif self.kind.startswith("three-lobe"):
+            m = self._default("preload", 0.5)
+            off = self._default("lobe_offset", 0.5 if self.kind == "three-lobe" else 0.75)
+            self._default("lobe_start", math.radians(90.0))
+            if not 0.0 <= m < 1.0:
+                raise ModelError(f"preload must be in [0, 1), got {fmt(self.preload)}")
+            if not 0.0 <= off <= 1.0:
+                raise ModelError(f"lobe_offset must be in [0, 1], got {fmt(self.lobe_offset)}")
+
+    def _default(self, name: str, default: float) -> float:
+        """Set a geometry key that applies to the kind: its default, or its value checked."""
+        value = getattr(self, name)
+        value = default if value is None else finite(name, value)
+        object.__setattr__(self, name, value)
+        return value
+
+    @property
+    def radius(self) -> float:  # type: ignore[override]  # derived from the diameter
+        """Journal radius R = D/2, m."""
+        return 0.5 * self.diameter
+
+    @cached_property
+    def bore(self) -> Bore:
+        """The bore as circular arcs and steps (:class:`rotorcas.bearings.geometry.Bore`)."""
+        keys = [getattr(self, k) for k in _APPLIES[self.kind]]  # floats after __post_init__
+        if self.kind == "cylindrical":
+            return cylindrical_bore(self.clearance)
+        if self.kind == "pocket":
+            return pocket_bore(self.clearance, *keys)
+        return three_lobe_bore(self.clearance, *keys)
+
+    def h0(self, phi: np.ndarray) -> np.ndarray:
+        """Unloaded film thickness h0(phi) at angles phi (rad, from +Y towards +Z), m."""
+        return self.bore.h0(phi)
+
+    def fitted(self, fit: LoadDeflectionFit) -> FittedBearing:
+        """This bearing with its static force replaced by the fitted F-hat of ``fit``.
+
+        Returns a :class:`rotorcas.bearings.FittedBearing` with the same API.
+        """
+        return FittedBearing(self, fit)
