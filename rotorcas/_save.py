@@ -69,7 +69,7 @@ def _pair(p: tuple[float, float]) -> Any:
 
 
 def _bearing(spec: Any, index: int, dest: Path | None) -> dict[str, Any]:
-    from .bearings import FittedBearing, ShortBearing
+    from .bearings import FittedBearing, files
 
     brg = spec.model
     fit = None
@@ -80,14 +80,11 @@ def _bearing(spec: Any, index: int, dest: Path | None) -> dict[str, Any]:
         fit = dest.with_name(f"{dest.stem}_bearing{index + 1}_fit.csv")
         brg.fit.to_csv(fit)
         brg = brg.bearing
-    if not isinstance(brg, ShortBearing):  # the only film model a problem file describes
-        raise ModelError(f"bearing #{index + 1}: a {type(brg).__name__} cannot be written to a "
-                         "problem file (only ShortBearing and its fitted form can)")
-    out: dict[str, Any] = {"x": float(spec.x)}
-    for f in dataclasses.fields(brg):
-        v = getattr(brg, f.name)
-        if f.default is dataclasses.MISSING or v != f.default:
-            out[f.name] = _num(v)
+    try:
+        film = files.to_table(brg)
+    except ModelError as exc:
+        raise ModelError(f"bearing #{index + 1}: {exc}") from None
+    out: dict[str, Any] = {"x": float(spec.x), **film}
     if fit is not None:
         out["fit"] = fit.name
     return out

@@ -22,8 +22,8 @@ script it replaces::
 
     [[bearing]]
     x = 0.2
-    kind = "cylindrical"      # any ShortBearing field; fit = "table.csv" for the fitted F-hat
-    length = 0.01
+    kind = "cylindrical"      # the fields of ShortBearing (model = "finite": FiniteBearing's);
+    length = 0.01             # fit = "table.csv" for the fitted F-hat
     diameter = 0.02
     clearance = 30e-6
     viscosity = 0.03
@@ -47,8 +47,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ._schema import INT, LIST, NUM, PAIR, STR, TABLE
 from ._validate import suggest
-from .bearings import FiniteBearing, ShortBearing, fit_load_deflection
+from .bearings import files as bearing_files
+from .bearings import fit_load_deflection
 from .errors import ModelError
 from .model import Material, Rotor
 
@@ -59,15 +61,7 @@ else:  # pragma: no cover
 
 __all__ = ["Problem", "load_problem", "save_problem", "table_order"]
 
-NUM, STR, LIST, TABLE, INT, PAIR = "number", "string", "list of numbers", "table", "integer", "pair"
-
 _MATERIAL = {"E": NUM, "rho": NUM, "nu": NUM, "name": STR}
-_BEARING_GEOMETRY = {
-    "pocket_start": NUM, "pocket_extent": NUM, "pocket_depth": NUM, "preload": NUM,
-    "lobe_offset": NUM, "lobe_start": NUM, "eps_max": NUM, "nodes": INT,
-    # model = "short" (default) | "finite"; the finite bearing's grid, cavitation, lcp_iterations
-    "model": STR, "grid": LIST, "cavitation": STR, "lcp_iterations": INT,
-}
 # key -> (kind, required)
 COMPONENTS: dict[str, dict[str, tuple[str, bool]]] = {
     "shaft": {"stations": (LIST, True), "diameter": (NUM, True), "inner_diameter": (NUM, False),
@@ -80,9 +74,7 @@ COMPONENTS: dict[str, dict[str, tuple[str, bool]]] = {
     "support": {"x": (NUM, True), "kind": (STR, True)},
     "spring": {"x": (NUM, True), **{k: (NUM, False) for k in (
         "kyy", "kyz", "kzy", "kzz", "cyy", "cyz", "czy", "czz", "k_rot", "c_rot")}},
-    "bearing": {"x": (NUM, True), "kind": (STR, True), "length": (NUM, True),
-                "diameter": (NUM, True), "clearance": (NUM, True), "viscosity": (NUM, True),
-                "fit": (STR, False), **{k: (v, False) for k, v in _BEARING_GEOMETRY.items()}},
+    "bearing": bearing_files.KEYS,
     "unbalance": {"x": (NUM, True), "me": (NUM, True), "phase": (NUM, False)},
     "misalignment": {"x": (NUM, True), "parallel": (LIST, False), "angular": (LIST, False)},
 }
@@ -92,6 +84,8 @@ SINGLE: dict[str, dict[str, tuple[str, bool]]] = {
     "material": {k: (v, k != "name") for k, v in _MATERIAL.items()},
     "damping": {"alpha": (NUM, False), "beta": (NUM, False)},
 }
+#: unit and help of the keys that declare them (documentation only)
+NOTES: dict[str, dict[str, tuple[str, str]]] = {"bearing": bearing_files.NOTES}
 ROTOR_TABLES = ("problem", "rotor", "material", "shaft", "coupling", "disk", "point_mass",
                 "support", "spring", "bearing", "unbalance", "misalignment", "damping")
 
@@ -318,7 +312,6 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
                     raise where.error(_label(name, i), "material", str(exc)) from None
             if name == "bearing":
                 x, fit = t.pop("x"), t.pop("fit", None)
-                film = t.pop("model", "short")
                 for key, rng in (("length", "bearing length"), ("diameter", "bearing diameter"),
                                  ("clearance", "clearance"), ("viscosity", "viscosity")):
                     try:
@@ -326,14 +319,7 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
                     except ModelError as exc:
                         raise where.error(_label(name, i), key, str(exc)) from None
                 try:
-                    if film not in ("short", "finite"):
-                        raise ModelError(f"model must be 'short' or 'finite', got {film!r}")
-                    if film == "short" and {"grid", "cavitation", "lcp_iterations"} & set(t):
-                        raise ModelError("grid, cavitation and lcp_iterations need model = "
-                                         "'finite'")
-                    if film == "finite" and "nodes" in t:
-                        raise ModelError("nodes applies to model = 'short' only")
-                    brg: Any = (FiniteBearing if film == "finite" else ShortBearing)(**t)
+                    brg = bearing_files.from_table(t)
                     if fit is not None:
                         path = Path(fit) if base is None else base / fit
                         brg = brg.fitted(fit_load_deflection(path))

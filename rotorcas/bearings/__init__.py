@@ -17,6 +17,7 @@ load-deflection table (S*, eps0, gamma0) -> rational fits f1, f2 -> the approxim
 - figures: :mod:`rotorcas.bearings.plots` (imported on demand; needs matplotlib)
 """
 
+from .files import FILE_MODELS
 from .finite_bearing import CAVITATION, FiniteBearing
 from .fit import (
     FitResidual,
@@ -36,6 +37,7 @@ from .tabulated import TabulatedBearing
 
 __all__ = [
     "CAVITATION",
+    "FILE_MODELS",
     "KINDS",
     "Arc",
     "BearingCoefficients",

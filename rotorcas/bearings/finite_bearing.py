@@ -76,11 +76,12 @@ class FiniteBearing(JournalBearing):
 
     grid: tuple[int, int] | None = param(
         None, kind=LIST, help="[n_theta, n_axial]: cells around the bore, even intervals along "
-                              "it ((72, 16) for gumbel, (48, 8) for reynolds)")
-    cavitation: str = param("gumbel", kind=STR, help="gumbel (clipped full film) or reynolds "
-                                                     "(Swift-Stieber)")
+                              "it (default [72, 16] for gumbel, [48, 8] for reynolds)")
+    cavitation: str = param("gumbel", kind=STR, help="gumbel (the full film clipped at p = 0) "
+                                                     "or reynolds (Swift-Stieber)")
     lcp_iterations: int | None = param(
-        None, kind=INT, help="reynolds: active-set iterations unrolled (max(8, n_theta // 3))")
+        None, kind=INT, help="reynolds: active-set iterations unrolled (default "
+                             "max(8, n_theta // 3))")
 
     def __post_init__(self) -> None:
         super().__post_init__()

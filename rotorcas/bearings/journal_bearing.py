@@ -107,18 +107,19 @@ class JournalBearing(FilmForceModel):
                              help="radial clearance delta of the bore's reference circle")
     viscosity: float = param(kind=NUM, unit="Pa s", help="dynamic viscosity eta")
     pocket_start: float | None = param(None, kind=NUM, unit="rad",
-                                       help='"pocket": leading edge of the recess (30 deg)')
+                                       help='"pocket": leading edge of the recess (default 30 deg)')
     pocket_extent: float | None = param(None, kind=NUM, unit="rad",
-                                        help='"pocket": angular extent of the recess (120 deg)')
+                                        help='"pocket": extent of the recess (default 120 deg)')
     pocket_depth: float | None = param(None, kind=NUM, unit="m",
-                                       help='"pocket": depth of the recess (2 clearance)')
+                                       help='"pocket": depth of the recess (default 2 clearance)')
     preload: float | None = param(None, kind=NUM,
-                                  help="three-lobe kinds: preload m = 1 - C_b/C_p (0.5)")
+                                  help="three-lobe kinds: preload m = 1 - C_b/C_p (default 0.5)")
     lobe_offset: float | None = param(
         None, kind=NUM, help="three-lobe kinds: thinnest film as a fraction of the lobe "
-                             "(0.5; 0.75 for three-lobe-offset)")
-    lobe_start: float | None = param(None, kind=NUM, unit="rad",
-                                     help="three-lobe kinds: start of the first lobe (90 deg)")
+                             "(default 0.5; 0.75 for three-lobe-offset)")
+    lobe_start: float | None = param(
+        None, kind=NUM, unit="rad", help="three-lobe kinds: start of the first lobe (default 90 "
+                                         "deg)")
     eps_max: float = param(0.98, kind=NUM,
                            help="largest eccentricity ratio an equilibrium may reach")
 

@@ -57,8 +57,7 @@ class ShortBearing(JournalBearing):
     ((2, 2), True)
     """
 
-    nodes: int = param(12, kind=INT, help="Gauss-Legendre nodes per integration interval "
-                                          "(round-off accuracy at 12)")
+    nodes: int = param(12, kind=INT, help="Gauss-Legendre nodes per integration interval")
 
     def __post_init__(self) -> None:
         super().__post_init__()

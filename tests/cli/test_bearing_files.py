@@ -1,0 +1,192 @@
+"""Every bearing a problem file describes also saves (issue 23): each film model of
+``rc.bearings.FILE_MODELS`` (ShortBearing, FiniteBearing) on each bore kind, plain and
+fitted, round-trips load -> save -> load and Python -> save -> load to an equal bearing with
+identical matrices and film forces.  The ``[[bearing]]`` keys are the models' declared
+fields, so a new field cannot be left out of the loader or the writer."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import rotorcas as rc
+from rotorcas import _schema
+from rotorcas.bearings import FILE_MODELS, KINDS
+from rotorcas.problem import COMPONENTS, NOTES
+
+ROTOR = """\
+[rotor]
+beam = "timoshenko"
+
+[[shaft]]
+stations = [0.0, 0.25, 0.5, 0.75, 1.0]
+diameter = 0.02
+
+[[support]]
+x = 0.0
+kind = "pinned"
+
+[[support]]
+x = 1.0
+kind = "pinned"
+
+[[disk]]
+x = 0.75
+mass = 2.0
+Ip = 0.01
+Id = 0.005
+
+[[bearing]]
+x = 0.5
+kind = "{kind}"
+length = 0.012
+diameter = 0.02
+clearance = 40e-6
+viscosity = 0.025
+eps_max = 0.95
+"""
+# keys off their defaults, so the writer has something to write for each kind and model
+# (the pocket's edges on the cell faces of the finite grid: multiples of 15 deg)
+KIND_KEYS = {"cylindrical": {},
+             "pocket": {"pocket_depth": 5e-5, "pocket_start": math.radians(45.0)},
+             "three-lobe": {"preload": 0.3}, "three-lobe-offset": {"lobe_offset": 0.7}}
+MODEL_KEYS = {"short": {"nodes": 16},
+              "finite": {"grid": [24, 4], "cavitation": "reynolds", "lcp_iterations": 12}}
+# states inside the bore (m, m/s) where the film forces are compared
+STATES = [(8e-6, -15e-6, 1e-3, -2e-3), (-12e-6, -20e-6, 0.0, 0.0), (20e-6, 5e-6, -1e-3, 0.0)]
+
+
+def toml_value(v):
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, list):
+        return "[" + ", ".join(map(str, v)) + "]"
+    return repr(v)
+
+
+def problem_text(model: str, kind: str, fit: str | None) -> str:
+    keys = {**KIND_KEYS[kind], **MODEL_KEYS[model]}
+    if model != "short":
+        keys["model"] = model
+    if fit is not None:
+        keys["fit"] = fit
+    return ROTOR.format(kind=kind) + "".join(f"{k} = {toml_value(v)}\n" for k, v in keys.items())
+
+
+def assert_same_rotor(a: rc.Rotor, b: rc.Rotor) -> None:
+    ma, mb = a.model, b.model
+    for name in ("M", "K", "C", "G"):
+        assert (getattr(ma, name) != getattr(mb, name)).nnz == 0, name
+    np.testing.assert_array_equal(ma.gravity_load, mb.gravity_load)
+    assert [(r.node, r.x) for r in ma.bearings] == [(r.node, r.x) for r in mb.bearings]
+    for ra, rb in zip(ma.bearings, mb.bearings, strict=True):
+        fa, fb = ra.model, rb.model
+        assert type(fa) is type(fb)
+        if isinstance(fa, rc.bearings.FittedBearing):
+            assert fa.bearing == fb.bearing
+            for c in ("alpha", "beta", "mu", "nu"):
+                np.testing.assert_array_equal(getattr(fa.fit, c), getattr(fb.fit, c))
+        else:
+            assert fa == fb
+        for y, z, ydot, zdot in STATES:
+            np.testing.assert_array_equal(fa.function(y, z, ydot, zdot, 300.0).full(),
+                                          fb.function(y, z, ydot, zdot, 300.0).full())
+
+
+@pytest.fixture(scope="module")
+def fit_csv(tmp_path_factory):
+    path = tmp_path_factory.mktemp("fit") / "ocvirk.csv"
+    rc.bearings.ocvirk_table(np.linspace(0.05, 0.95, 30)).to_csv(path)
+    return path
+
+
+@pytest.mark.parametrize("fitted", [False, True], ids=["plain", "fitted"])
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("model", list(FILE_MODELS))
+def test_every_bearing_model_and_bore_kind_round_trips(tmp_path, fit_csv, model, kind, fitted):
+    """load -> save (the rotor, written from its records) -> load gives an equal bearing,
+    identical matrices and identical film forces."""
+    src = tmp_path / "src"
+    src.mkdir()
+    fit = None
+    if fitted:
+        (src / "table.csv").write_text(fit_csv.read_text())
+        fit = "table.csv"
+    (src / "p.toml").write_text(problem_text(model, kind, fit))
+    first = rc.load_problem(src / "p.toml")
+    brg = first.rotor.bearings[0].model
+    film = brg.bearing if fitted else brg
+    assert type(film) is FILE_MODELS[model] and film.kind == kind
+    assert isinstance(brg, rc.bearings.FittedBearing) == fitted
+    saved = rc.save_problem(first.rotor, tmp_path / "out" / "q.toml")
+    again = rc.load_problem(saved)
+    assert_same_rotor(first.rotor, again.rotor)
+    # the file names the model only where it is not the default, and every key it was given
+    table = again.data["bearing"][0]
+    assert table.get("model", "short") == model
+    for key, value in {**KIND_KEYS[kind], **MODEL_KEYS[model]}.items():
+        assert table[key] == value, key
+    # and the loaded problem, saved unchanged, is its own text
+    assert rc.problem.dumps(again, tmp_path / "out" / "r.toml") == saved.read_text()
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("model", list(FILE_MODELS))
+def test_python_built_bearings_save(tmp_path, model, kind):
+    """A bearing built in Python (defaults filled in by its validation) saves and loads equal."""
+    rotor = rc.load_problem(_written(tmp_path, problem_text("short", "cylindrical", None))).rotor
+    rotor.bearing_specs = ()
+    extra = {"grid": (24, 4)} if model == "finite" else {}
+    rotor.bearing(0.5, FILE_MODELS[model](kind, length=0.012, diameter=0.02, clearance=40e-6,
+                                          viscosity=0.025, **extra))
+    again = rc.load_problem(rc.save_problem(rotor, tmp_path / "built.toml")).rotor
+    assert_same_rotor(rotor, again)
+
+
+def _written(tmp_path, text):
+    path = tmp_path / "base.toml"
+    path.write_text(text)
+    return path
+
+
+def test_bearing_keys_are_the_film_models_fields():
+    keys = COMPONENTS["bearing"]
+    fields = {f.name: f for cls in FILE_MODELS.values() for f in dataclasses.fields(cls)}
+    assert set(keys) == {"x", "model", "fit", *fields}
+    for name, f in fields.items():
+        assert keys[name][0] == f.metadata["kind"], name
+    shared = set.intersection(*({f.name for f in dataclasses.fields(c)}
+                                for c in FILE_MODELS.values()))
+    required = {k for k, (_, req) in keys.items() if req}
+    assert required == {"x"} | {k for k in shared if fields[k].default is dataclasses.MISSING}
+    assert required == {"x", "kind", "length", "diameter", "clearance", "viscosity"}
+    assert _schema.keys(rc.ShortBearing)["nodes"] == (_schema.INT, False)
+    # the documentation's notes cover every key, each field with its help
+    assert set(NOTES["bearing"]) == set(keys)
+    assert all(f.metadata["help"] for f in fields.values())
+    assert NOTES["bearing"]["clearance"][0] == "m" and NOTES["bearing"]["lobe_start"][0] == "rad"
+
+
+def test_a_key_of_another_model_names_the_model_it_needs(tmp_path):
+    text = problem_text("short", "cylindrical", None).replace("nodes = 16\n",
+                                                              "grid = [24, 4]\n")
+    with pytest.raises(rc.ModelError, match=r"#1: grid needs model = 'finite' \(this table's "
+                                            r"model is 'short'\)"):
+        rc.load_problem(_written(tmp_path, text))
+    text = problem_text("finite", "cylindrical", None) + "nodes = 8\n"
+    with pytest.raises(rc.ModelError, match="nodes needs model = 'short'"):
+        rc.load_problem(_written(tmp_path, text))
+
+
+def test_a_tabulated_bearing_says_it_has_no_file_form(tmp_path):
+    fin = rc.FiniteBearing("cylindrical", length=0.012, diameter=0.02, clearance=40e-6,
+                           viscosity=0.025, grid=(24, 4))
+    rotor = rc.load_problem(_written(tmp_path, problem_text("short", "cylindrical", None))).rotor
+    rotor.bearing_specs = ()
+    rotor.bearing(0.5, rc.bearings.TabulatedBearing(fin, n_eps=8, n_alpha=12))
+    with pytest.raises(rc.ModelError, match=r"a TabulatedBearing cannot be written to a problem "
+                                            r"file \(only ShortBearing and FiniteBearing"):
+        rc.save_problem(rotor, tmp_path / "t.toml")
