@@ -51,12 +51,17 @@ class OutputScraper:
         return figure_rst(images, gallery_conf["src_dir"])
 
 
-def _rows(schema: dict[str, Any]) -> list[tuple[str, str, str]]:
+def _rows(schema: dict[str, Any], notes: dict[str, Any] | None = None
+          ) -> list[tuple[str, str, str]]:
+    """(key, kind, use) per key; ``use`` says required or optional, then the key's unit and
+    help where its declaration gives them (``rotorcas.problem.NOTES``)."""
     rows = []
     for key, spec in schema.items():
         if isinstance(spec, tuple) and len(spec) == 2:
             kind, required = spec
-            rows.append((key, str(kind), "required" if required else "optional"))
+            unit, text = (notes or {}).get(key, ("", ""))
+            use = ["required" if required else "optional", unit, text]
+            rows.append((key, str(kind), "; ".join(u for u in use if u)))
         else:
             rows.append((key, str(spec), ""))
     return rows
@@ -116,7 +121,8 @@ def write_problem_reference(path: Path) -> None:
             head = fmt.format(name)
             out += [f"``{head}``", "", ".. list-table::", "   :header-rows: 1",
                     "   :widths: 25 35 20", "", "   * - key", "     - kind", "     - use"]
-            for key, kind, req in _rows(schema if isinstance(schema, dict) else {}):
+            notes = getattr(problem, "NOTES", {}).get(name)
+            for key, kind, req in _rows(schema if isinstance(schema, dict) else {}, notes):
                 out += [f"   * - ``{key}``", f"     - {kind}", f"     - {req}"]
             out.append("")
     if len(out) == 2:
