@@ -4,6 +4,8 @@ Implements section 2.3 and Appendix A of Sarkar et al. (Sadhana 35(1), 2010) for
 pocket, symmetric and offset three-lobe bores, and the paper's data route: static
 load-deflection table (S*, eps0, gamma0) -> rational fits f1, f2 -> the approximate force F-hat.
 
+- :class:`JournalBearing`: the bore, dimensions and lubricant that ShortBearing and
+  FiniteBearing share (their base; ``radius``, ``bore``, ``h0``, ``fitted``)
 - :class:`TabulatedBearing`: a cylindrical-bore film tabulated in (eps, beta) and
   interpolated by B-splines (fast, C2), with its interpolation error
 - :class:`FilmModel`: the typed interface all of them implement (what the analyses use)
@@ -14,6 +16,8 @@ load-deflection table (S*, eps0, gamma0) -> rational fits f1, f2 -> the approxim
   with :class:`QuadraticStiffness`, ``fitted`` -> :class:`FittedBearing`, ``h0``, ``bore``)
 - :func:`load_deflection`, :func:`ocvirk_table` -> :class:`LoadDeflectionTable` (CSV I/O)
 - :func:`fit_load_deflection` -> :class:`LoadDeflectionFit`
+- :data:`FILE_MODELS`: the film models a problem file describes, and their ``[[bearing]]``
+  keys (:mod:`rotorcas.bearings.files`)
 - figures: :mod:`rotorcas.bearings.plots` (imported on demand; needs matplotlib)
 """
 
