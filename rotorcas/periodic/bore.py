@@ -14,7 +14,13 @@ from ..dynamics.journal import JournalParameters
 from ..dynamics.system import DynamicSystem
 from ..equilibrium.common import step_to_boundary
 
-__all__ = ["Limit", "harmonic_amplitudes", "harmonic_tail", "journal_limit"]
+__all__ = ["WALL", "Limit", "bearing_name", "harmonic_amplitudes", "harmonic_tail",
+           "journal_limit"]
+
+#: a journal this close to its wall (eccentricity ratio) has reached it: the film's force
+#: and the orbit's harmonics grow without bound there, and the iterates that keep inside
+#: the bore approach it geometrically without end
+WALL = 0.995
 
 
 @dataclass(frozen=True)
@@ -53,6 +59,13 @@ def journal_limit(system: DynamicSystem) -> Limit | None:
     s0 = JournalParameters.positions(system.p)
     clear = np.array([brg.clearance for _, _, brg in system.model.bearings])
     return Limit(s0, clear)
+
+
+def bearing_name(system: DynamicSystem, j: int) -> str:
+    """The j-th film (0-based, axial order) as an engineer finds it: by its station."""
+    if system.model is not None and j < len(system.model.bearings):
+        return f"the bearing at x={system.model.bearings[j].x:g} m"
+    return f"film {j + 1}"
 
 
 def harmonic_amplitudes(U: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ from ..errors import ModelError
 from ..model.rotor import Rotor
 from ..post import Harmonics
 from ..results import Result
-from .bore import harmonic_amplitudes, harmonic_tail
+from .bore import WALL, bearing_name, harmonic_amplitudes, harmonic_tail, journal_limit
 from .fourier import FourierOperators
 from .locate import Bifurcation, locate_all
 from .orbit import classify_multipliers, harmonics_of_coefficients
@@ -39,7 +39,7 @@ from .tracker import (
     resampled_at,
 )
 
-__all__ = ["Bifurcation", "Branch", "continuation"]
+__all__ = ["Bifurcation", "Branch", "at_wall", "continuation"]
 
 log = logging.getLogger(__name__)
 
@@ -113,6 +113,23 @@ class Branch(Result):
         """1X..nX at one point of the branch."""
         return harmonics_of_coefficients(self.coefficients[point] @ self._rows(x).T,
                                          float(self.speeds[point]), n, self.period_multiple)
+
+
+def at_wall(ops: FourierOperators, U: np.ndarray, w: float) -> str:
+    """Why the branch ends at this point (U, speed w), or "": a journal at its wall
+    (eccentricity ratio :data:`~rotorcas.periodic.bore.WALL` or more), where the orbits of
+    this unbalance end (the corrector's iterates, kept inside the bore, would approach it
+    geometrically without end)."""
+    limit = journal_limit(ops.system)
+    if limit is None:
+        return ""
+    eps = limit.eccentricity(U)
+    j = int(np.argmax(eps))
+    if eps[j] < WALL:
+        return ""
+    return (f"the journal of {bearing_name(ops.system, j)} reaches its wall (eccentricity "
+            f"ratio {eps[j]:.4f}) at {w:.6g} rad/s: the periodic orbits of this unbalance "
+            "end there; reduce the unbalance, or check the clearance and the load")
 
 
 def continuation(
@@ -234,8 +251,24 @@ def continuation(
     H_start = H
     z = tr.scaled(U, lo)
     warm: Warm = {}
-    pts_z, pts_t, pts_ops, pts_u, pts_H = [z], [t], [ops], [tr.u_ref], [tr.H]
-    pts_mu = [branch_multipliers(ops, U, warm=warm) if floquet else np.zeros(0, complex)]
+    pts_z: list[np.ndarray] = []
+    pts_t: list[np.ndarray] = []
+    pts_ops: list[FourierOperators] = []
+    pts_u: list[float] = []
+    pts_H: list[int] = []
+    pts_mu: list[np.ndarray] = []
+
+    def keep(z: np.ndarray, t: np.ndarray, ops: FourierOperators, U: np.ndarray) -> None:
+        """Record a branch point (in the tracker's present amplitude unit and harmonics)."""
+        pts_z.append(z)
+        pts_t.append(t)
+        pts_ops.append(ops)
+        pts_u.append(tr.u_ref)
+        pts_H.append(tr.H)
+        pts_mu.append(branch_multipliers(ops, U, warm=warm) if floquet
+                      else np.zeros(0, complex))
+
+    keep(z, t, ops, U)
     ds = ds_max / 4
     completed, message = False, ""
     while len(pts_z) < max_points:
@@ -257,15 +290,14 @@ def continuation(
             if changed is not None:
                 z, t, J, ops = changed
                 U = tr.unscaled(z)[0]
+        message = at_wall(ops, U, w)
+        if message:  # the branch ends at the wall: keep the point, say where and why
+            keep(z, t, ops, U)
+            break
         Jw = tr.d_speed(U, w, ops.residual_only(U))
         t = tr.tangent(J, Jw, t)
         z, t = tr.rescale(z, t, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size))
-        pts_z.append(z)
-        pts_t.append(t)
-        pts_u.append(tr.u_ref)
-        pts_ops.append(ops)
-        pts_H.append(tr.H)
-        pts_mu.append(branch_multipliers(ops, U, warm=warm) if floquet else np.zeros(0, complex))
+        keep(z, t, ops, U)
         # its counts residual evaluations: 4 means three Newton steps
         ds = min(ds * (1.5 if its <= 4 else 1.0 if its <= 5 else 0.6), ds_max)
         if progress is not None and progress(w, hi) is False:

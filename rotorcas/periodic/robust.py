@@ -21,7 +21,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..errors import ConvergenceError
-from .bore import Limit, harmonic_amplitudes
+from .bore import WALL, Limit, bearing_name, harmonic_amplitudes
 
 __all__ = ["FourierProblem", "NewtonStall", "OrbitAbsent", "Outcome", "damped_newton",
            "solve_robust", "unbalance_homotopy"]
@@ -115,8 +115,6 @@ def damped_newton(ops: FourierProblem, U: np.ndarray, tol: float, max_iter: int,
 HOMOTOPY_STEP = (0.25, 1e-7, 400)
 #: relative residual of the intermediate orbits on the path (the end is solved to ``tol``)
 PATH_TOL = 1e-7
-#: a journal this close to its wall (eccentricity ratio) has reached it
-WALL = 0.995
 
 
 def unbalance_homotopy(ops: FourierProblem, tol: float, limit: Limit | None,
@@ -267,11 +265,12 @@ def _absence(ops: FourierProblem, U: np.ndarray, lam: float, eps: np.ndarray,
     ecc = ""
     if limit is not None and eps.size:
         j = int(np.argmax(eps))
-        ecc = f" (largest eccentricity ratio reached: {eps[j]:.4f} at bearing {j})"
+        name = bearing_name(ops.system, j)
+        ecc = f" (largest eccentricity ratio reached: {eps[j]:.4f} at {name})"
         if eps[j] >= WALL and lam >= 0.0:
             return OrbitAbsent(
                 f"no periodic orbit inside the bore {where}: following the orbit from the "
-                f"static equilibrium, bearing {j}'s journal reaches its wall (eccentricity "
+                f"static equilibrium, the journal of {name} reaches its wall (eccentricity "
                 f"ratio {eps[j]:.4f}) at {100 * lam:.1f} % of the unbalance",
                 "Reduce the unbalance, or check the clearance and the load", "wall", U, ops, lam)
     if lam < 0.0 or t[-1] < 0:

@@ -129,3 +129,31 @@ def test_a_rotor_without_films_is_refused_with_the_sweep_to_use_and_its_statics_
     s, D, it = condensed_statics(r.model).solve(300.0)
     assert s.size == 0 and it == 0
     np.testing.assert_allclose(D, rc.static(r).D, rtol=0, atol=1e-12 * np.abs(D).max())
+
+
+def test_a_branch_that_runs_into_the_wall_stops_there_and_says_so(monkeypatch):
+    # on the train with 10x its unbalance the journal of its third bearing reaches the wall
+    # at 367.2 rad/s, the corrector's iterates (kept inside the bore) approaching it without
+    # end: the branch stopped after 2000 points.  Here the wall test is made to bite at the
+    # eccentricity the paper's orbit passes near its critical speed (0.92 at 650 rad/s from
+    # 0.84 at 600), on a short branch: the branch must stop at the first point at or past
+    # it, keep that point, and say which bearing, where and why
+    from rotorcas.dynamics import dynamic_system
+    from rotorcas.periodic import continuation as cont
+    from rotorcas.periodic.bore import journal_limit
+    from rotorcas.periodic.orbit import fourier_series
+
+    monkeypatch.setattr(cont, "WALL", 0.88)
+    rotor = rc.load_problem(PROBLEMS / "sarkar2010.toml").rotor
+    b = rc.continuation(rotor, (600.0, 700.0), floquet=False)
+    assert not b.complete
+    assert "reaches its wall" in b.message and "the bearing at x=" in b.message
+    assert f"{b.last_speed:.6g} rad/s" in b.message
+    eps = []
+    for coef, w in zip(b.coefficients, b.speeds, strict=True):
+        system = dynamic_system(rotor, float(w), "film")
+        q = fourier_series(coef, float(w), np.linspace(0.0, 2 * np.pi / w, 64, endpoint=False))
+        eps.append(journal_limit(system).eccentricity((q @ system.E.T).T).max())
+    # the points' own samples are at 2H + 1 times: 64 others see the same maximum to about
+    # the orbit's curvature between samples, far below the 1e-3 margins here
+    assert max(eps[:-1]) < 0.88 <= eps[-1] + 1e-3
