@@ -58,20 +58,28 @@ RESCUE_CHUNK = 16
 
 
 def journal_newton_function(system: DynamicSystem, n_newton: int) -> ca.Function:
-    """``(ul, Eq, Ev, W, p, dt) -> (f, corrections)``: the Newton loop of one Newmark step on
-    the journal unknowns (compiled once per set of bearings, nonlinearity and iterations)."""
+    """``(ul, Eq, Ev, Ea, W, p, dt) -> (f, corrections)``: the Newton loop of one Newmark
+    step on the journal unknowns (compiled once per set of bearings, nonlinearity and
+    iterations).
+
+    It starts from the journals' Taylor predictor u = E (q + dt v + dt^2/2 a), which is
+    O(dt^3) from the answer, not from ul = E r, the position without the step's film force:
+    with a large orbit pressed against a stiff film (the paper's rotor at 10x its unbalance,
+    eccentricity 0.93) the film force is of the static load's size, ul is far off, and from
+    it the undamped Newton overshot out of the bore (a non-finite state, even with 32
+    iterations and half the step)."""
     nb2, n_p = system.E.shape[0], system.p.size
     f_nl = system.f_nl
 
     def build() -> ca.Function:
-        ul, Eq, Ev = (ca.SX.sym(s, nb2) for s in ("ul", "Eq", "Ev"))
+        ul, Eq, Ev, Ea = (ca.SX.sym(s, nb2) for s in ("ul", "Eq", "Ev", "Ea"))
         W = ca.SX.sym("W", nb2, nb2)
         p = ca.SX.sym("p", n_p)
         dt = ca.SX.sym("dt")
         us = ca.SX.sym("u", nb2)
         G = us - ul - ca.mtimes(W, f_nl(us, 2.0 / dt * (us - Eq) - Ev, p))
         resid = ca.Function("G", [us, ul, Eq, Ev, W, p, dt], [G, ca.jacobian(G, us)])
-        u = ul
+        u = Eq + dt * Ev + 0.5 * dt**2 * Ea
         corr = []
         for _ in range(n_newton):
             Gk, Jk = resid(u, ul, Eq, Ev, W, p, dt)
@@ -79,8 +87,9 @@ def journal_newton_function(system: DynamicSystem, n_newton: int) -> ca.Function
             u = u + du
             corr.append(ca.norm_inf(du))
         f = f_nl(u, 2.0 / dt * (u - Eq) - Ev, p)
-        return ca.Function("journal_newton", [ul, Eq, Ev, W, p, dt], [f, ca.vertcat(*corr)],
-                           ["ul", "Eq", "Ev", "W", "p", "dt"], ["f", "corrections"])
+        return ca.Function("journal_newton", [ul, Eq, Ev, Ea, W, p, dt],
+                           [f, ca.vertcat(*corr)], ["ul", "Eq", "Ev", "Ea", "W", "p", "dt"],
+                           ["f", "corrections"])
 
     return cached_for(f_nl, f"journal_newton:{nb2}:{n_newton}", build)
 
@@ -106,7 +115,8 @@ def newmark_step(system: DynamicSystem, n_newton: int) -> ca.Function:
         r = (ca.mtimes(Pq, q) + ca.mtimes(Pv, v) + ca.mtimes(Pa, a)
              + c * ca.cos(w * t) + s * ca.sin(w * t))
         if nb2:
-            fj, corr_out = newton(ca.mtimes(E, r), ca.mtimes(E, q), ca.mtimes(E, v), Wm, pm, dtm)
+            fj, corr_out = newton(ca.mtimes(E, r), ca.mtimes(E, q), ca.mtimes(E, v),
+                                  ca.mtimes(E, a), Wm, pm, dtm)
             qn = r + ca.mtimes(SB, fj)
         else:
             qn, corr_out = r, ca.MX.zeros(max(n_newton, 1))
@@ -385,7 +395,7 @@ def newmark_banded(system: DynamicSystem, dt: float, cap: int, x0: np.ndarray,
                 # through buffers: the generic call's conversions cost more than the step (a
                 # Ctrl-C raises KeyboardInterrupt when the call returns; the driver keeps
                 # the chunks done)
-                fj, c = newtons[k](E @ qn, E @ q, E @ v, W, p, dt)
+                fj, c = newtons[k](E @ qn, E @ q, E @ v, E @ a, W, p, dt)
                 qn = qn + SB @ fj.ravel()
                 Cm[i] = c.ravel()
             vn = 2.0 / dt * (qn - q) - v

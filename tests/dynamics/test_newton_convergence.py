@@ -2,9 +2,10 @@
 step needs them (issue 22).
 
 With zero misalignment the paper's rotor on the exact film ("film" nonlinearity) has steps
-whose Newton loop needs 5-6 iterations from the linear predictor (corrections 1e-8, 5e-9,
+whose Newton loop needed 5-6 iterations from the linear predictor (corrections 1e-8, 5e-9,
 2e-10, 1e-11, 3e-13 m, ...): the former fixed 4 iterations failed there.  The reference is
 the same transient with 16 iterations at every step (converged to round-off, 1e-22 m).
+From the Taylor predictor (the start now) they need 3.
 """
 
 from pathlib import Path
@@ -32,9 +33,11 @@ def test_hard_steps_get_more_iterations_and_match_a_fully_converged_run(
         monkeypatch, rotor, speed, steps):
     system = dynamic_system(rotor(), speed, "film")
     dt = 5e-5
+    # from the Taylor predictor these steps need 3 iterations (from the linear predictor,
+    # 5-6): a base of 2 makes steps fail the test and be redone, as hard steps are
+    monkeypatch.setattr(nm, "NEWTON_BASE", 2)
     sim = integrate(system, steps * dt, dt)
-    # 4 iterations were not enough somewhere (the former failure), and the cap was
-    assert sim.stats["newton_iterations_max"] > 4 and sim.stats["newton_steps_redone"] >= 1
+    assert sim.stats["newton_iterations_max"] > 2 and sim.stats["newton_steps_redone"] >= 1
     assert sim.completed
     monkeypatch.setattr(nm, "NEWTON_BASE", 16)
     ref = integrate(system, steps * dt, dt)
@@ -59,3 +62,22 @@ def test_tolerance_is_the_largest_of_relative_truncation_and_round_off():
     X[1, 2 * n + j] = 4.8e3                         # a jump of the journal acceleration
     tau = (5e-5) ** 2 / 12 * 4.8e3
     np.testing.assert_allclose(test.tolerance(x_prev, X), [1e-15, 1e-3 * tau], rtol=1e-12)
+
+
+def test_a_large_orbit_against_a_stiff_film_is_followed():
+    # the paper's rotor at 10x its unbalance, 665.8 rad/s: a stable orbit at eccentricity
+    # 0.93 (IDAS from it stays on it: 1X within 4e-7 over 60 revolutions).  From the linear
+    # predictor Newmark's undamped Newton overshot out of the bore there, from rest and from
+    # the orbit, even with 32 iterations and half the step; from the Taylor predictor it
+    # follows the orbit.  Over 20 revolutions from the orbit the 1X agrees with the orbit to
+    # Newmark's period error, about (omega dt)^2 / 12 = 8e-5 at 200 steps a revolution
+    rotor = rc.load_problem(PROBLEMS / "sarkar2010.toml").rotor
+    unbalances, rotor.unbalances = rotor.unbalances, ()
+    for u in unbalances:
+        rotor.unbalance(u.x, me=10 * u.me, phase=u.phase)
+    w = 665.8
+    orb = rc.periodic_orbit(rotor, speed=w, floquet=False)
+    T = 2 * np.pi / w
+    sim = rc.simulate(rotor, w, t_end=20 * T, dt=T / 200, method="newmark", x0=orb)
+    a = orb.harmonics(0.2205, n=1).amplitude[0]
+    np.testing.assert_allclose(sim.harmonics(0.2205, n=1).amplitude[0], a, rtol=1e-3)
