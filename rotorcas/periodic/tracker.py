@@ -184,20 +184,21 @@ def branch_multipliers(ops: FourierOperators, U: np.ndarray, accurate: bool = Fa
 
 def end_point(tr: Tracker, a: tuple[np.ndarray, float], b: tuple[np.ndarray, float],
                w_end: float) -> tuple[np.ndarray, FourierOperators] | None:
-    """Newton at the fixed speed ``w_end`` from the chord between the last two points
-    (U, speed); None (keep the overshooting point) if it does not converge."""
+    """The orbit at the fixed speed ``w_end`` by the damped Newton of
+    :func:`~rotorcas.periodic.robust.damped_newton` (one set of operators at that speed)
+    from the chord between the last two points (U, speed); None (keep the overshooting
+    point) if it does not converge."""
+    from .robust import NewtonStall, damped_newton
+
     (Ua, wa), (Ub, wb) = a, b
     f = (w_end - wa) / (wb - wa) if wb != wa else 1.0
-    U = Ua + f * (Ub - Ua)
-    for _ in range(12):
-        R, J, ops = tr.residual(U, w_end)
-        if np.abs(R).max() <= tr.tol * max(np.abs(U).max(), 1e-300):
-            return tr.scaled(U, w_end), ops
-        try:
-            U = U + np.linalg.solve(J, -R).reshape(-1, tr.nb2).T
-        except np.linalg.LinAlgError:
-            return None
-    return None
+    tr.evaluations += 1
+    ops = FourierOperators(tr.family(w_end), tr.k, tr.H)
+    try:
+        _, U = damped_newton(ops, Ua + f * (Ub - Ua), tr.tol, 12, journal_limit(ops.system))
+    except NewtonStall:
+        return None
+    return tr.scaled(U, w_end), ops
 
 
 def unstable_count(mu: np.ndarray) -> int:
