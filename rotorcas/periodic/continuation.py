@@ -25,21 +25,13 @@ from ..errors import ModelError
 from ..model.rotor import Rotor
 from ..post import Harmonics
 from ..results import Result
-from .bore import WALL, bearing_name, harmonic_amplitudes, harmonic_tail, journal_limit
 from .fourier import FourierOperators
 from .locate import Bifurcation, locate_all
+from .march import March, Points, march, tail
 from .orbit import classify_multipliers, harmonics_of_coefficients
-from .tracker import (
-    Tracker,
-    Warm,
-    branch_multipliers,
-    branch_samples,
-    end_point,
-    new_harmonics,
-    resampled_at,
-)
+from .tracker import Tracker, branch_samples
 
-__all__ = ["Bifurcation", "Branch", "at_wall", "continuation"]
+__all__ = ["Bifurcation", "Branch", "continuation"]
 
 log = logging.getLogger(__name__)
 
@@ -115,23 +107,6 @@ class Branch(Result):
                                          float(self.speeds[point]), n, self.period_multiple)
 
 
-def at_wall(ops: FourierOperators, U: np.ndarray, w: float) -> str:
-    """Why the branch ends at this point (U, speed w), or "": a journal at its wall
-    (eccentricity ratio :data:`~rotorcas.periodic.bore.WALL` or more), where the orbits of
-    this unbalance end (the corrector's iterates, kept inside the bore, would approach it
-    geometrically without end)."""
-    limit = journal_limit(ops.system)
-    if limit is None:
-        return ""
-    eps = limit.eccentricity(U)
-    j = int(np.argmax(eps))
-    if eps[j] < WALL:
-        return ""
-    return (f"the journal of {bearing_name(ops.system, j)} reaches its wall (eccentricity "
-            f"ratio {eps[j]:.4f}) at {w:.6g} rad/s: the periodic orbits of this unbalance "
-            "end there; reduce the unbalance, or check the clearance and the load")
-
-
 def continuation(
     rotor: Rotor | Callable[[float], DynamicSystem],
     speeds: tuple[float, float],
@@ -194,6 +169,35 @@ def continuation(
         raise ModelError(f"max_points must be an integer >= 2, got {fmt(max_points)}")
     if not 0.0 < finite("harmonic_tol", harmonic_tol) < 1.0:
         raise ModelError(f"harmonic_tol must be in (0, 1), got {fmt(harmonic_tol)}")
+    lo, hi = _speed_range(speeds)
+    family = _family(rotor, nonlinearity)
+    k = int(period_multiple)
+    w_ref = abs(hi - lo)
+    if step is not None and not 0.0 < positive("step", step) <= w_ref:
+        raise ModelError(f"step must be in (0, {w_ref:g}] rad/s (the speed range), got "
+                         f"{fmt(step)}")
+    from .steady import max_harmonics
+
+    tr, pts, (z, t, Jw, ops) = _start(family, lo, hi, k, harmonics, harmonic_tol, tol,
+                                      floquet)
+    nb2 = ops.system.E.shape[0]
+    how = March(lo, hi, (step if step is not None else w_ref / 50) / w_ref,
+                tr.H if harmonics is not None else max_harmonics(nb2, k), tr.H,
+                harmonics is None, harmonic_tol, max_points, progress)
+    completed, message = march(tr, pts, z, t, Jw, ops, how)
+    # back to one amplitude unit for the whole branch (the stored points used their own)
+    pts.in_one_unit(tr)
+    bifs = locate_all(tr, pts.z, pts.t, pts.mu, pts.H, floquet) if locate else []
+    if not completed:
+        # a Python caller gets the partial branch back: say so where it will be seen
+        log.warning("continuation %s -> %s rad/s is incomplete: it stopped at %.6g rad/s "
+                    "after %d points (%s); nothing is known beyond", fmt(lo), fmt(hi),
+                    tr.unscaled(pts.z[-1])[1], len(pts),
+                    message or f"max_points={max_points} reached")
+    return _branch(tr, pts, bifs, completed, message, k)
+
+
+def _speed_range(speeds: Any) -> tuple[float, float]:
     try:
         pair = [float(v) for v in speeds]
     except (TypeError, ValueError):
@@ -207,141 +211,68 @@ def continuation(
     positive("continuation end speed", hi)
     if lo == hi:
         raise ModelError("continuation needs two different speeds")
+    return lo, hi
+
+
+def _family(rotor: Any, nonlinearity: str) -> Callable[[float], DynamicSystem]:
     if isinstance(rotor, Rotor):
         from .family import RotorFamily
 
-        family: Callable[[float], DynamicSystem] = RotorFamily(rotor, nonlinearity)
-    elif callable(rotor):
-        family = rotor
-    else:
-        raise ModelError("continuation needs a Rotor or a callable speed -> DynamicSystem")
-    k = int(period_multiple)
-    direction = 1.0 if hi > lo else -1.0
-    w_ref = abs(hi - lo)
-    if step is not None and not 0.0 < positive("step", step) <= w_ref:
-        raise ModelError(f"step must be in (0, {w_ref:g}] rad/s (the speed range), got "
-                         f"{fmt(step)}")
-    ds_max = (step if step is not None else w_ref / 50) / w_ref
+        return RotorFamily(rotor, nonlinearity)
+    if callable(rotor):
+        return rotor  # type: ignore[no-any-return]
+    raise ModelError("continuation needs a Rotor or a callable speed -> DynamicSystem")
 
-    from .steady import max_harmonics, periodic_orbit
+
+def _start(family: Callable[[float], DynamicSystem], lo: float, hi: float, k: int,
+           harmonics: int | None, harmonic_tol: float, tol: float, floquet: bool
+           ) -> tuple[Tracker, Points, tuple[np.ndarray, np.ndarray, np.ndarray,
+                                             FourierOperators]]:
+    """The first point: the orbit at ``lo`` (its harmonics chosen by ``harmonic_tol`` unless
+    given), its tracker, and its tangent oriented towards ``hi``."""
+    from .steady import periodic_orbit
 
     first = periodic_orbit(family(lo), period_multiple=k, harmonics=harmonics,
                            harmonic_tol=harmonic_tol, floquet=False, tol=tol)
-    H = first.info["harmonics"]
     system0 = first.system
     if not system0.E.shape[0]:
         raise ModelError(
             "continuation follows the orbit of the oil-film journals, and this rotor has none: "
             "its response is linear in the unbalance, so sweep it with "
             "rc.unbalance_response(rotor, speeds) (or rc.periodic_orbit at each speed)")
-    ops = FourierOperators(system0, k, H)
+    ops = FourierOperators(system0, k, first.info["harmonics"])
     U = branch_samples((first.coefficients @ system0.E.T).T, ops)
-    tr = Tracker(family, k, H, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size), w_ref,
-                  system0.E.shape[0], tol)
+    tr = Tracker(family, k, ops.H, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size),
+                 abs(hi - lo), system0.E.shape[0], tol)
     R, J, ops = tr.residual(U, lo)
     Jw = tr.d_speed(U, lo, R)
     ref = np.zeros(U.size + 1)
-    ref[-1] = direction
+    ref[-1] = 1.0 if hi > lo else -1.0
     t = tr.tangent(J, Jw, ref)
-
-    def tail(U: np.ndarray) -> float:
-        return harmonic_tail(harmonic_amplitudes(U))
-
-    H_max = H if harmonics is not None else max_harmonics(system0.E.shape[0], k)
-    H_start = H
     z = tr.scaled(U, lo)
-    warm: Warm = {}
-    pts_z: list[np.ndarray] = []
-    pts_t: list[np.ndarray] = []
-    pts_ops: list[FourierOperators] = []
-    pts_u: list[float] = []
-    pts_H: list[int] = []
-    pts_mu: list[np.ndarray] = []
+    pts = Points(floquet)
+    pts.add(tr, z, t, ops, U)
+    return tr, pts, (z, t, Jw, ops)
 
-    def keep(z: np.ndarray, t: np.ndarray, ops: FourierOperators, U: np.ndarray) -> None:
-        """Record a branch point (in the tracker's present amplitude unit and harmonics)."""
-        pts_z.append(z)
-        pts_t.append(t)
-        pts_ops.append(ops)
-        pts_u.append(tr.u_ref)
-        pts_H.append(tr.H)
-        pts_mu.append(branch_multipliers(ops, U, warm=warm) if floquet
-                      else np.zeros(0, complex))
 
-    keep(z, t, ops, U)
-    ds = ds_max / 4
-    completed, message = False, ""
-    while len(pts_z) < max_points:
-        res = tr.correct(tr.predictor(z, t, ds, ops), t, Jw)
-        if res is None:
-            ds *= 0.5
-            if ds < 1e-9:
-                message = f"the corrector failed near {tr.unscaled(z)[1]:.6g} rad/s"
-                break
-            continue
-        z, J, ops, its = res
-        U, w = tr.unscaled(z)
-        if harmonics is None and ((tr.H < H_max and tail(U) > harmonic_tol)
-                                  or (tr.H > H_start and tail(U) < 1e-3 * harmonic_tol)):
-            # the orbit has outgrown its harmonics (near a critical speed, pressed against
-            # the film), or become smooth again: go on at another count, from this point
-            # re-solved there
-            changed = new_harmonics(tr, U, w, t, H_max, harmonic_tol)
-            if changed is not None:
-                z, t, J, ops = changed
-                U = tr.unscaled(z)[0]
-        message = at_wall(ops, U, w)
-        if message:  # the branch ends at the wall: keep the point, say where and why
-            keep(z, t, ops, U)
-            break
-        Jw = tr.d_speed(U, w, ops.residual_only(U))
-        t = tr.tangent(J, Jw, t)
-        z, t = tr.rescale(z, t, max(np.abs(U).max(), 1e-12) * np.sqrt(U.size))
-        keep(z, t, ops, U)
-        # its counts residual evaluations: 4 means three Newton steps
-        ds = min(ds * (1.5 if its <= 4 else 1.0 if its <= 5 else 0.6), ds_max)
-        if progress is not None and progress(w, hi) is False:
-            message = "stopped by the progress callback"
-            break
-        if (w - hi) * direction >= 0:
-            completed = True
-            before = pts_z[-2]
-            if pts_H[-2] != tr.H:
-                before = resampled_at(tr, before, pts_H[-2], tr.H)
-            end = end_point(tr, tr.unscaled(before, pts_u[-2]), tr.unscaled(z), hi)
-            if end is not None:  # land the last point exactly on the end speed
-                pts_z[-1], pts_ops[-1] = end
-                U_end = tr.unscaled(end[0])[0]
-                pts_mu[-1] = branch_multipliers(end[1], U_end, warm=warm) if floquet else pts_mu[-1]
-            break
-        if (w - lo) * direction < 0:
-            message = "the branch turned back below the start speed"
-            break
-    # back to one amplitude unit for the whole branch (the stored points used their own)
-    u_final = tr.u_ref
-    for i, (zi, ti, ui) in enumerate(zip(pts_z, pts_t, pts_u, strict=True)):
-        tr.u_ref = ui
-        pts_z[i], pts_t[i] = tr.rescale(zi, ti, u_final)
-    bifs = locate_all(tr, pts_z, pts_t, pts_mu, pts_H, floquet) if locate else []
-    Us = [tr.unscaled(zi)[0] for zi in pts_z]
-    H_top = max(pts_H)
+def _branch(tr: Tracker, pts: Points, bifs: list[Bifurcation], completed: bool, message: str,
+            k: int) -> Branch:
+    """The Branch of the points (all in one amplitude unit)."""
+    system0 = pts.ops[0].system
+    Us = [tr.unscaled(zi)[0] for zi in pts.z]
+    H_top = max(pts.H)
     coefficients = np.zeros((len(Us), H_top + 1, system0.n), complex)
-    for i, (o, Ui) in enumerate(zip(pts_ops, Us, strict=True)):
+    for i, (o, Ui) in enumerate(zip(pts.ops, Us, strict=True)):
         coefficients[i, : o.H + 1] = o.coefficients(Ui)  # zero beyond a point's harmonics
-    if not completed:
-        # a Python caller gets the partial branch back: say so where it will be seen
-        log.warning("continuation %s -> %s rad/s is incomplete: it stopped at %.6g rad/s "
-                    "after %d points (%s); nothing is known beyond", fmt(lo), fmt(hi),
-                    tr.unscaled(pts_z[-1])[1], len(pts_z),
-                    message or f"max_points={max_points} reached")
+    floquet = pts.floquet
     return Branch(
-        speeds=np.array([tr.unscaled(zi)[1] for zi in pts_z]),
+        speeds=np.array([tr.unscaled(zi)[1] for zi in pts.z]),
         coefficients=coefficients,
-        multipliers=np.array(pts_mu) if floquet else np.zeros((len(pts_z), 0), complex),
-        stable=(np.array([classify_multipliers(m)[0] for m in pts_mu]) if floquet
-                else np.full(len(pts_z), None, dtype=object)),
+        multipliers=np.array(pts.mu) if floquet else np.zeros((len(pts), 0), complex),
+        stable=(np.array([classify_multipliers(m)[0] for m in pts.mu]) if floquet
+                else np.full(len(pts), None, dtype=object)),
         bifurcations=tuple(bifs), harmonic_tail=np.array([tail(Ui) for Ui in Us]),
         completed=completed, period_multiple=k, T=system0.T, model=system0.model,
-        message=message, stats={"points": len(pts_z), "evaluations": tr.evaluations,
-                                "harmonics": H_top, "harmonics_per_point": np.array(pts_H)},
+        message=message, stats={"points": len(pts), "evaluations": tr.evaluations,
+                                "harmonics": H_top, "harmonics_per_point": np.array(pts.H)},
     )

@@ -139,11 +139,11 @@ def test_a_branch_that_runs_into_the_wall_stops_there_and_says_so(monkeypatch):
     # 0.84 at 600), on a short branch: the branch must stop at the first point at or past
     # it, keep that point, and say which bearing, where and why
     from rotorcas.dynamics import dynamic_system
-    from rotorcas.periodic import continuation as cont
+    from rotorcas.periodic import march
     from rotorcas.periodic.bore import journal_limit
     from rotorcas.periodic.orbit import fourier_series
 
-    monkeypatch.setattr(cont, "WALL", 0.88)
+    monkeypatch.setattr(march, "WALL", 0.88)
     rotor = rc.load_problem(PROBLEMS / "sarkar2010.toml").rotor
     b = rc.continuation(rotor, (600.0, 700.0), floquet=False)
     assert not b.complete
