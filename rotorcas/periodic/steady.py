@@ -167,97 +167,14 @@ def periodic_orbit(
         _check_harmonics(harmonics, k, system.E.shape[0])
     period = k * 2 * np.pi / system.speed
     info: dict[str, Any] = {}
+    samples = None
     if method == "fourier":
-        H = harmonics if harmonics is not None else max(8, 2 * k)
-        H_max = max_harmonics(system.E.shape[0], k)
-        U0 = None
-        if guess is not None:
-            U0 = _guess_samples(guess, system, k, H)
-        Q: np.ndarray | None
-        ops = None
-        out = Outcome()
-        absent: OrbitAbsent | None = None
-        while True:
-            if solver == "ipopt":
-                from .ipopt import solve_fourier_ipopt
-
-                Q, U, it, res, ops = solve_fourier_ipopt(system, k, H, U0, tol)
-            else:
-                # below H_max a Newton that is sure to need more harmonics stops early
-                early = EARLY_GROWTH and harmonics is None and H < H_max
-                grow = harmonic_tol if early else None
-                try:
-                    Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol, grow_above=grow,
-                                                       reuse=ops, report=out)
-                except OrbitAbsent as err:
-                    # too few harmonics can have no orbit where the rotor has one (a sharp
-                    # orbit whose 2X is a quarter of its 1X): double them, from the start,
-                    # until the absence repeats itself at two counts (then it is the rotor's)
-                    if harmonics is not None or H >= H_max or err.same_as(absent):
-                        raise err.with_multipliers(_evidence(err)) from None
-                    absent = err
-                    out.notes.append(f"no orbit with {H} harmonics ({err.status})")
-                    out.path = "direct"
-                    H, U0 = min(H_max, 2 * H), None
-                    continue
-            coef = journal_coefficients(U)
-            tail = harmonic_tail(harmonic_amplitudes(U))
-            if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= H_max):
-                break
-            H_next = min(H_max, (3 * H + 1) // 2)
-            U0 = _resample(coef, ops.w0, 2 * H_next + 1)
-            H = H_next
-        if harmonics is None and tail > max(harmonic_tol, CAPPED_TAIL):
-            raise ConvergenceError(
-                f"the harmonic series has not converged at H={H} (tail {tail:.2g} > "
-                f"{harmonic_tol:g}); the orbit may be non-smooth or quasi-periodic",
-                solver="fourier", status="harmonics")
-        if harmonics is None and tail > harmonic_tol:
-            # pressed hard against its film the orbit is smooth but sharp: at the cap its
-            # truncation error (about the tail) is still far below engineering accuracy
-            log.warning("periodic orbit at %.6g rad/s: harmonic tail %.2g at the cap of %d "
-                        "harmonics, above harmonic_tol=%g; the orbit is accurate to about "
-                        "the tail", system.speed, tail, H, harmonic_tol)
-            info["harmonics_capped"] = True
-        info.update(iterations=it, residual=res, harmonics=H, harmonic_tail=tail,
-                    solver=solver, **outcome_info(out))
-        if Q is None:  # cannot happen: the loop ends on a converged solve
-            raise ConvergenceError("the Fourier solve ended without an orbit", solver="fourier",
-                                   status="internal")
-        coefficients = Q
+        coefficients, coef, ops, U = _fourier(system, k, harmonics, harmonic_tol, solver,
+                                              guess, tol, info)
         samples = ops.jacobian_samples(U) if floquet else None
     else:
-        scheme = CollocationScheme(intervals, degree, points)
-        if guess is None:
-            # the Fourier orbit is the best first iterate there is: inside the bore, on the
-            # right branch, and cheap; the linear response (scaled into the bore) only if
-            # the Fourier solve has no answer either
-            try:
-                guess = periodic_orbit(system, method="fourier", period_multiple=k,
-                                       floquet=False, tol=tol)
-                info["start"] = "fourier orbit"
-            except ConvergenceError as err:
-                info["start"] = f"linear response (the Fourier solve failed: {err})"
-        x0 = _collocation_guess(system, period, scheme, guess)
-        states = None
-        if guess is not None:
-            g, E = guess, system.E
-
-            def states(t: np.ndarray) -> np.ndarray:
-                tt = t * system.speed / g.speed  # the same unbalance angle
-                return np.concatenate([g.q(tt) @ E.T, g.qdot(tt) @ E.T * (system.speed / g.speed)],
-                                      axis=1)
-
-        x, _, _, it, _ = solve_collocation(system, period, scheme, x0, tol,
-                                           journal_states=states)
-        n = system.n
-        coefficients = (np.fft.fft(x[:, :n], axis=0) / scheme.intervals)[
-            : scheme.intervals // 2 + 1]
-        if scheme.intervals % 2 == 0:  # the Nyquist bin is not a harmonic of the series
-            coefficients = coefficients[:-1]
-        coef = _significant((coefficients @ system.E.T).T, harmonic_tol)
-        info.update(iterations=it, scheme=scheme)
-        samples = None
+        coefficients, coef = _collocation(system, k, CollocationScheme(intervals, degree, points),
+                                          harmonic_tol, guess, tol, info)
     if floquet:
         # both methods on the same discretisation of the variational equation, independent
         # of the solve's mesh: at 62 rad/s on the train the leading modulus of the
@@ -272,6 +189,100 @@ def periodic_orbit(
     return PeriodicOrbit(speed=system.speed, period=period, period_multiple=k, method=method,
                          coefficients=coefficients, floquet_multipliers=mu, stable=stable,
                          stability_loss=loss, system=system, info=info)
+
+
+def _fourier(system: DynamicSystem, k: int, harmonics: int | None, harmonic_tol: float,
+             solver: str, guess: PeriodicOrbit | None, tol: float, info: dict[str, Any]
+             ) -> tuple[np.ndarray, np.ndarray, Any, np.ndarray]:
+    """The Fourier solve with its harmonic count chosen by ``harmonic_tol`` (unless given):
+    (coefficients, journal coefficients, operators, journal samples); ``info`` filled."""
+    H = harmonics if harmonics is not None else max(8, 2 * k)
+    H_max = max_harmonics(system.E.shape[0], k)
+    U0 = _guess_samples(guess, system, k, H) if guess is not None else None
+    Q: np.ndarray | None
+    ops = None
+    out = Outcome()
+    absent: OrbitAbsent | None = None
+    while True:
+        if solver == "ipopt":
+            from .ipopt import solve_fourier_ipopt
+
+            Q, U, it, res, ops = solve_fourier_ipopt(system, k, H, U0, tol)
+        else:
+            # below H_max a Newton that is sure to need more harmonics stops early
+            early = EARLY_GROWTH and harmonics is None and H < H_max
+            try:
+                Q, U, it, res, ops = solve_fourier(system, k, H, U0, tol,
+                                                   grow_above=harmonic_tol if early else None,
+                                                   reuse=ops, report=out)
+            except OrbitAbsent as err:
+                # too few harmonics can have no orbit where the rotor has one (a sharp
+                # orbit whose 2X is a quarter of its 1X): double them, from the start,
+                # until the absence repeats itself at two counts (then it is the rotor's)
+                if harmonics is not None or H >= H_max or err.same_as(absent):
+                    raise err.with_multipliers(_evidence(err)) from None
+                absent = err
+                out.notes.append(f"no orbit with {H} harmonics ({err.status})")
+                out.path = "direct"
+                H, U0 = min(H_max, 2 * H), None
+                continue
+        coef = journal_coefficients(U)
+        tail = harmonic_tail(harmonic_amplitudes(U))
+        if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= H_max):
+            break
+        H_next = min(H_max, (3 * H + 1) // 2)
+        U0 = _resample(coef, ops.w0, 2 * H_next + 1)
+        H = H_next
+    if harmonics is None and tail > max(harmonic_tol, CAPPED_TAIL):
+        raise ConvergenceError(
+            f"the harmonic series has not converged at H={H} (tail {tail:.2g} > "
+            f"{harmonic_tol:g}); the orbit may be non-smooth or quasi-periodic",
+            solver="fourier", status="harmonics")
+    if harmonics is None and tail > harmonic_tol:
+        # pressed hard against its film the orbit is smooth but sharp: at the cap its
+        # truncation error (about the tail) is still far below engineering accuracy
+        log.warning("periodic orbit at %.6g rad/s: harmonic tail %.2g at the cap of %d "
+                    "harmonics, above harmonic_tol=%g; the orbit is accurate to about "
+                    "the tail", system.speed, tail, H, harmonic_tol)
+        info["harmonics_capped"] = True
+    info.update(iterations=it, residual=res, harmonics=H, harmonic_tail=tail,
+                solver=solver, **outcome_info(out))
+    return Q, coef, ops, U
+
+
+def _collocation(system: DynamicSystem, k: int, scheme: CollocationScheme,
+                 harmonic_tol: float, guess: PeriodicOrbit | None, tol: float,
+                 info: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """The collocation solve from ``guess`` or the Fourier orbit: (coefficients of the
+    boundary states' series, journal coefficients up to the significant harmonic)."""
+    period = k * 2 * np.pi / system.speed
+    if guess is None:
+        # the Fourier orbit is the best first iterate there is: inside the bore, on the
+        # right branch, and cheap; the linear response (scaled into the bore) only if the
+        # Fourier solve has no answer either
+        try:
+            guess = periodic_orbit(system, method="fourier", period_multiple=k,
+                                   floquet=False, tol=tol)
+            info["start"] = "fourier orbit"
+        except ConvergenceError as err:
+            info["start"] = f"linear response (the Fourier solve failed: {err})"
+    x0 = _collocation_guess(system, period, scheme, guess)
+    states = None
+    if guess is not None:
+        g, E = guess, system.E
+
+        def states(t: np.ndarray) -> np.ndarray:
+            tt = t * system.speed / g.speed  # the same unbalance angle
+            return np.concatenate([g.q(tt) @ E.T, g.qdot(tt) @ E.T * (system.speed / g.speed)],
+                                  axis=1)
+
+    x, _, _, it, _ = solve_collocation(system, period, scheme, x0, tol, journal_states=states)
+    coefficients = (np.fft.fft(x[:, : system.n], axis=0) / scheme.intervals)[
+        : scheme.intervals // 2 + 1]
+    if scheme.intervals % 2 == 0:  # the Nyquist bin is not a harmonic of the series
+        coefficients = coefficients[:-1]
+    info.update(iterations=it, scheme=scheme)
+    return coefficients, _significant((coefficients @ system.E.T).T, harmonic_tol)
 
 
 #: an explicit harmonic count is refused beyond this many Newton unknowns, 2 nb (2H + 1):
