@@ -199,18 +199,16 @@ def solve_collocation(
     tol: float = 1e-11,
     max_iter: int = 50,
     journal_states: Callable[[np.ndarray], np.ndarray] | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, ForcedIntervals]:
+) -> tuple[np.ndarray, np.ndarray, int, ForcedIntervals]:
     """Periodic collocation solution from the boundary-state guess ``x0`` (N, 2n).
 
     ``journal_states(t)``, optional: the guess's journal states (u, u') at times t,
     (len(t), 2 nb2), the first iterate of the stage unknowns (without it, the linear
     prediction from x0, which ignores the film and can lie outside the bore).
 
-    Returns ``(x, Y, Jf, iterations, operators)``: boundary states (N, 2n), journal
-    states at the collocation points (N, d, 2 nb2) and the film Jacobians there
-    (N, d, nb2, 2 nb2), from which ``operators.monodromy(Jf)`` is the monodromy of the
-    converged orbit and :func:`~rotorcas.periodic.multipliers.floquet_multipliers` its
-    multipliers.  The Newton step's cyclic system
+    Returns ``(x, Y, iterations, operators)``: boundary states (N, 2n) and journal states
+    at the collocation points (N, d, 2 nb2); ``operators.monodromy(operators.forces(Y)[1])``
+    is the monodromy of the converged orbit.  The Newton step's cyclic system
     dx_{k+1} = G_k dx_k + r_k, dx_N = dx_0 is solved through the dense monodromy for small
     models and matrix-free above :data:`MATRIX_FREE_ABOVE` states (GMRES on
     (I - M) dx_0 = s, the products with G_k = Phi_x + Phi_F W_k CP taken without forming
@@ -223,7 +221,7 @@ def solve_collocation(
         Y0 = np.asarray(journal_states(ops.tau), dtype=float).reshape(N, d, 2 * nb2)
         joint = _joint_newton(ops, x, Y0, tol)
         if joint is not None:
-            return (*joint[:3], joint[3], ops)
+            return (*joint, ops)
     else:
         Y0 = None
     return (*_nested_newton(ops, x, Y0, tol, max_iter), ops)
@@ -233,16 +231,15 @@ def solve_collocation(
 JOINT_ITERATIONS = 6
 
 
-def _residuals(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, bool]:
-    """(R_Y, R_x, F, Jf, converged) of the collocation equations at (x, Y): the interval
-    equations R_Y = Y - CP x - forcing - CQ F(Y) and the continuity R_x = Phi(x_k, Y_k) -
-    x_{k+1}, each against the tolerance (a hundredth of it for R_Y, which the continuity
-    equations amplify) or its round-off floor."""
+def _residuals(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, F: np.ndarray, tol: float
+               ) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(R_Y, R_x, converged) of the collocation equations at (x, Y) with the film forces F
+    (N, d, nb2) there: the interval equations R_Y = Y - CP x - forcing - CQ F and the
+    continuity R_x = Phi(x_k, F_k) - x_{k+1}, each against the tolerance (a hundredth of
+    it for R_Y, which the continuity equations amplify) or its round-off floor."""
     N = ops.N
     lin, end = ops.linear(x)
     lin = lin + ops.stage_forcing()
-    F, Jf = ops.forces(Y)
     Fr = F.reshape(N, -1)
     RY = Y.reshape(N, -1) - lin - Fr @ ops.CQ.T
     x_next = end + Fr @ ops.Phi_F.T + ops.end_forcing()
@@ -253,11 +250,11 @@ def _residuals(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
                                           roundoff_floor(ops, ops.CQ, Fr, np.abs(lin).max()))
               and np.abs(Rx).max() <= max(tol * scale_x, roundoff_floor(
                   ops, ops.Phi_F, Fr, np.abs(x_next).max())))
-    return RY, Rx, F, Jf, ok
+    return RY, Rx, ok
 
 
 def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int] | None:
+                  ) -> tuple[np.ndarray, np.ndarray, int] | None:
     """Newton on the boundary states and the stage journal states together, from a start
     close to the orbit (the Fourier orbit): one film evaluation per iteration, where the
     nested scheme solves the interval equations to convergence at every outer step.  The
@@ -269,9 +266,14 @@ def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
     limit = journal_limit(ops.system)
     last = np.inf
     for it in range(1, JOINT_ITERATIONS + 1):
-        RY, Rx, _, Jf, ok = _residuals(ops, x, Y, tol)
+        # after a step the iterate is checked with the forces alone (a third of the work of
+        # forces and Jacobians), which is all a converged one needs
+        if it > 1 and _residuals(ops, x, Y, ops.forces_only(Y), tol)[2]:
+            return x, Y, it
+        F, Jf = ops.forces(Y)
+        RY, Rx, ok = _residuals(ops, x, Y, F, tol)
         if ok:
-            return x, Y, Jf, it
+            return x, Y, it
         size = max(np.abs(RY).max() / max(np.abs(Y).max(), 1e-300),
                    np.abs(Rx).max() / max(np.abs(x).max(), 1e-300))
         if not np.isfinite(size) or size >= last:  # not converging: leave it to the nested
@@ -292,7 +294,7 @@ def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
 
 
 def _nested_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray | None, tol: float,
-                   max_iter: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+                   max_iter: int) -> tuple[np.ndarray, np.ndarray, int]:
     """Newton on the boundary states with the interval equations solved to convergence at
     every step (robust from a poor start, such as the linear response)."""
     N, d, nb2 = ops.N, ops.d, ops.nb2
@@ -307,7 +309,7 @@ def _nested_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray | None, to
         r = x_next - np.roll(x, -1, axis=0)  # r_k = Phi_k(x_k) - x_{k+1}
         floor = roundoff_floor(ops, ops.Phi_F, F.reshape(N, -1), np.abs(x_next).max())
         if np.abs(r).max() <= max(tol * scale, floor):
-            return x, Y, Jf, it
+            return x, Y, it
         x = x + _cyclic_step(ops, Jf, r, tol * scale)
         lin, end = ops.linear(x)
         scale = max(np.abs(x).max(), 1e-300)

@@ -16,7 +16,7 @@ from .._cache import cached_for
 from .._compiled import fast
 from ..dynamics.system import DynamicSystem
 
-__all__ = ["FirstOrder", "evaluate", "force_kernel", "journal_jacobians"]
+__all__ = ["FirstOrder", "evaluate", "force_kernel", "force_only_kernel", "journal_jacobians"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,21 @@ def force_kernel(system: DynamicSystem, count: int) -> ca.Function:
         return one.map(count, "serial")
 
     return cached_for(f_nl, f"force_kernel:{count}", build)
+
+
+def force_only_kernel(system: DynamicSystem, count: int) -> ca.Function:
+    """``(U, V, p) -> F``: the journal forces alone at ``count`` states (the check of a
+    converged iterate needs no Jacobian; about a third of :func:`force_kernel`'s work)."""
+    f_nl = system.f_nl
+    nb2, n_p = system.E.shape[0], system.p.size
+
+    def build() -> ca.Function:
+        u, v, p = ca.SX.sym("u", nb2), ca.SX.sym("v", nb2), ca.SX.sym("p", n_p)
+        one = ca.Function("f", [u, v, p], [f_nl(u, v, p)], ["u", "v", "p"], ["F"],
+                          {"cse": True})
+        return one.map(count, "serial")
+
+    return cached_for(f_nl, f"force_only_kernel:{count}", build)
 
 
 def evaluate(kernel: ca.Function, U: np.ndarray, V: np.ndarray, p: np.ndarray

@@ -21,10 +21,11 @@ from typing import Any
 import numpy as np
 from numpy.polynomial import legendre as npleg
 
+from .._compiled import fast
 from .._validate import choice, fmt
 from ..dynamics.system import DynamicSystem
 from ..errors import ModelError
-from .first_order import evaluate, force_kernel
+from .first_order import evaluate, force_kernel, force_only_kernel
 
 __all__ = [
     "POINTS",
@@ -212,6 +213,20 @@ class ForcedIntervals(IntervalMaps):
         F, Ju, Jv = evaluate(self.kernel, flat[:nb2], flat[nb2:], self.system.p)
         Jf = np.concatenate([Ju, Jv], axis=2).reshape(N, d, nb2, 2 * nb2)
         return F.T.reshape(N, d, nb2), Jf
+
+    @functools.cached_property
+    def force_only(self) -> Any:
+        """The compiled film forces alone at all N d points (None without films)."""
+        return force_only_kernel(self.system, self.N * self.d) if self.nb2 else None
+
+    def forces_only(self, Y: np.ndarray) -> np.ndarray:
+        """Journal forces (N, d, nb2) at all collocation points, without Jacobians."""
+        N, d, nb2 = self.N, self.d, self.nb2
+        if self.force_only is None:
+            return np.zeros((N, d, 0))
+        flat = Y.reshape(N * d, 2 * nb2).T
+        return fast(self.force_only)(flat[:nb2], flat[nb2:], self.system.p)[0].T.reshape(
+            N, d, nb2)
 
     def stage_forcing(self) -> np.ndarray:
         """Re(CRg exp(i Omega t_k)) for every interval: (N, d * 2 nb2)."""

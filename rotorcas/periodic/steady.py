@@ -18,6 +18,7 @@ from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .bore import harmonic_amplitudes, harmonic_tail
 from .collocation import CollocationScheme, solve_collocation
+from .first_order import journal_jacobians
 from .fourier import FourierOperators, solve_fourier
 from .multipliers import FLOQUET, floquet_multipliers, journal_coefficients, journal_states
 from .orbit import PeriodicOrbit, classify_multipliers
@@ -175,6 +176,7 @@ def periodic_orbit(
     else:
         coefficients, coef = _collocation(system, k, CollocationScheme(intervals, degree, points),
                                           harmonic_tol, guess, tol, info)
+        samples = _orbit_jacobians(system, k, coef) if floquet else None
     if floquet:
         # both methods on the same discretisation of the variational equation, independent
         # of the solve's mesh: at 62 rad/s on the train the leading modulus of the
@@ -276,13 +278,30 @@ def _collocation(system: DynamicSystem, k: int, scheme: CollocationScheme,
             return np.concatenate([g.q(tt) @ E.T, g.qdot(tt) @ E.T * (system.speed / g.speed)],
                                   axis=1)
 
-    x, _, _, it, _ = solve_collocation(system, period, scheme, x0, tol, journal_states=states)
+    x, _, it, _ = solve_collocation(system, period, scheme, x0, tol, journal_states=states)
     coefficients = (np.fft.fft(x[:, : system.n], axis=0) / scheme.intervals)[
         : scheme.intervals // 2 + 1]
     if scheme.intervals % 2 == 0:  # the Nyquist bin is not a harmonic of the series
         coefficients = coefficients[:-1]
     info.update(iterations=it, scheme=scheme)
     return coefficients, _significant((coefficients @ system.E.T).T, harmonic_tol)
+
+
+def _orbit_jacobians(system: DynamicSystem, k: int, coef: np.ndarray) -> np.ndarray | None:
+    """The film Jacobians at 2H + 1 equispaced times of the orbit whose journals have these
+    coefficients, H the first count of the Fourier solve's growth sequence with twice the
+    orbit's significant harmonics (its kernel is then already compiled), for
+    :func:`floquet_multipliers` to interpolate where their series has decayed: a third of
+    the film evaluations of the Floquet scheme's 96 points.  None beyond the cap."""
+    H, H_max = max(8, 2 * k), max_harmonics(system.E.shape[0], k)
+    while H < 2 * (coef.shape[1] - 1) and H < H_max:
+        H = min(H_max, (3 * H + 1) // 2)
+    if H < 2 * (coef.shape[1] - 1) or not system.E.size:
+        return None
+    N, w0 = 2 * H + 1, system.speed / k
+    Y = journal_states(coef, w0, (2 * np.pi / w0) * np.arange(N) / N)
+    nb2 = system.E.shape[0]
+    return journal_jacobians(system, Y, N, 1).reshape(N, nb2, 2 * nb2)
 
 
 #: an explicit harmonic count is refused beyond this many Newton unknowns, 2 nb (2H + 1):

@@ -90,15 +90,17 @@ def test_every_collocation_route_reaches_the_same_orbit(paper_rotor, monkeypatch
 
 def test_the_joint_newton_takes_one_film_evaluation_per_iteration(paper_rotor, monkeypatch):
     # from the Fourier orbit the collocation differs by its discretisation error only: one
-    # Newton step, two film evaluations (the nested scheme needs at least four)
+    # Newton step, so two film evaluations, the check of the converged iterate with the
+    # forces alone (the nested scheme needs at least four with their Jacobians)
     calls = []
-    real = col.ForcedIntervals.forces
+    for name in ("forces", "forces_only"):
+        real = getattr(col.ForcedIntervals, name)
 
-    def spy(self, Y):
-        calls.append(Y.shape)
-        return real(self, Y)
+        def spy(self, Y, real=real, name=name):
+            calls.append(name)
+            return real(self, Y)
 
-    monkeypatch.setattr(col.ForcedIntervals, "forces", spy)
+        monkeypatch.setattr(col.ForcedIntervals, name, spy)
     orb = rc.periodic_orbit(paper_rotor, speed=500.0, method="collocation", floquet=False)
     assert orb.info["iterations"] == 2
-    assert len(calls) == 2
+    assert calls == ["forces", "forces_only"]
