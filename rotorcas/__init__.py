@@ -16,11 +16,12 @@ from .eigen.modes import Modes, modal
 from .eigen.ucs import critical_speed_map
 from .equilibrium import StaticSolution, static
 from .errors import ConvergenceError, FilmOverloadError, ModelError, RotorcasError
-from .identification import Identification, Measurements, Probe, identify, synthetic_measurements
+from .identification import Identification, Measurements, identify, synthetic_measurements
 from .interop import from_ross, to_ross
 from .model import STEEL, Material, Rotor
 from .periodic import PeriodicOrbit, periodic_orbit
 from .periodic.continuation import Bifurcation, Branch, continuation
+from .probes import Probe
 from .problem import Problem, load_problem, save_problem
 from .response import UnbalanceResponse, unbalance_response
 from .sweeps import SweepTable, sweep

@@ -19,8 +19,9 @@ import numpy as np
 
 from ..dynamics import NONLINEARITIES
 from ..errors import ModelError
+from ..probes import AXES
 from ..response import UnbalanceResponse, unbalance_response
-from ..response.result import AMPLITUDE_KINDS, AXES, parse_probes
+from ..response.result import AMPLITUDE_KINDS, parse_probes
 from ..results import Presenter, register_presenter
 from ..units import FREQUENCY_UNITS
 from ._base import SPEED, Analysis, Context, OptionError, Options, option

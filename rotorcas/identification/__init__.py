@@ -13,7 +13,6 @@ from __future__ import annotations
 from .data import (
     COLUMNS,
     Measurements,
-    Probe,
     read_measurements,
     synthetic_measurements,
     write_measurements,
@@ -33,7 +32,6 @@ __all__ = [
     "Identifiability",
     "Identification",
     "Measurements",
-    "Probe",
     "identify",
     "read_measurements",
     "run_identify",

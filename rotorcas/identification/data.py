@@ -25,14 +25,16 @@ import dataclasses
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from .._validate import finite, fmt, nonnegative
+from .._validate import fmt, nonnegative
 from ..errors import ModelError
 from ..model.rotor import Rotor
+from ..probes import Probe, as_probe
 
-__all__ = ["COLUMNS", "Measurements", "Probe", "read_measurements", "synthetic_measurements",
+__all__ = ["COLUMNS", "Measurements", "read_measurements", "synthetic_measurements",
            "write_measurements"]
 
 COLUMNS = ("speed_rad_s", "x_m", "angle_rad", "quantity", "harmonic", "value_m", "phase_rad",
@@ -40,37 +42,17 @@ COLUMNS = ("speed_rad_s", "x_m", "angle_rad", "quantity", "harmonic", "value_m",
 QUANTITIES = ("static", "harmonic")
 
 
-@dataclass(frozen=True)
-class Probe:
-    """A displacement probe at station ``x`` (m) along ``angle`` (rad from +Y towards +Z).
-
-    Examples
-    --------
-    >>> import rotorcas as rc
-    >>> rc.Probe(0.2205, 0.0)
-    Probe(x=0.2205, angle=0.0)
-    """
-
-    x: float
-    angle: float
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "x", finite("probe x", self.x))
-        object.__setattr__(self, "angle", finite("probe angle", self.angle))
-
-
-def as_probes(probes: Iterable[Probe | Sequence[float]]) -> tuple[Probe, ...]:
-    """Probes from ``Probe`` objects or ``(x, angle)`` pairs."""
+def as_probes(probes: Iterable[Probe | Sequence[Any]]) -> tuple[Probe, ...]:
+    """Probes from ``Probe`` objects or ``(x, angle)`` pairs (anything
+    :func:`rotorcas.probes.as_probe` takes), each along a fixed direction."""
     out = []
     for p in probes:
-        if isinstance(p, Probe):
-            out.append(p)
-            continue
-        try:
-            x, a = p  # type: ignore[misc]
-        except (TypeError, ValueError):
-            raise ModelError(f"a probe must be (x, angle) in (m, rad), got {fmt(p)}") from None
-        out.append(Probe(x, a))
+        probe = as_probe(p)
+        if isinstance(probe.angle, str):
+            raise ModelError(f"probe {probe.name!r}: a measurement is taken along a fixed "
+                             f"direction (angle in rad), not along the orbit's {probe.angle} "
+                             "axis")
+        out.append(probe)
     if not out:
         raise ModelError("probes must name at least one (x, angle) probe")
     return tuple(out)
@@ -252,7 +234,7 @@ def read_measurements(path: str | Path) -> Measurements:
 def synthetic_measurements(
     rotor: Rotor,
     speeds: Sequence[float],
-    probes: Iterable[Probe | Sequence[float]],
+    probes: Iterable[Probe | Sequence[Any]],
     harmonics: Sequence[int] = (1, 2, 3),
     static: bool = True,
     noise: float = 0.0,
@@ -324,13 +306,14 @@ def synthetic_measurements(
             orb = periodic_orbit(rotor, speed=w, nonlinearity="film", equilibrium=eq,
                                  floquet=False, harmonics=harmonics_used)
         for p in probes:
-            ca_, sa = np.cos(p.angle), np.sin(p.angle)
+            angle = float(p.angle)  # as_probes refused the orbit's axes
+            ca_, sa = np.cos(angle), np.sin(angle)
             if static:
                 n = model.node(p.x)
                 v = ca_ * eq.D[4 * n] + sa * eq.D[4 * n + 1]
                 sig = noise * abs(v) + noise_floor
                 meas = v + sig * rng.standard_normal() if sig > 0 else v
-                rows.append((w, p.x, p.angle, "static", 0, meas, 0.0,
+                rows.append((w, p.x, angle, "static", 0, meas, 0.0,
                              sig if sig > 0 else 1e-3 * abs(v) + 1e-12))
             if orb is not None:
                 h = orb.harmonics(p.x, n=max(harmonics))
@@ -340,6 +323,6 @@ def synthetic_measurements(
                     sig = noise * abs(a) + noise_floor
                     if sig > 0:
                         a = a + sig * (rng.standard_normal() + 1j * rng.standard_normal())
-                    rows.append((w, p.x, p.angle, "harmonic", k, abs(a), float(np.angle(a)),
+                    rows.append((w, p.x, angle, "harmonic", k, abs(a), float(np.angle(a)),
                                  sig if sig > 0 else 1e-3 * abs(a) + 1e-12))
     return Measurements.from_rows(rows)

@@ -12,13 +12,12 @@ table and runs it.
 """
 
 from .api684 import ResponsePeak, actual_margin, required_margin
-from .result import DeflectedShape, Probe, UnbalanceResponse
+from .result import DeflectedShape, UnbalanceResponse
 from .run import options_from_table, run_response
 from .unbalance import unbalance_response
 
 __all__ = [
     "DeflectedShape",
-    "Probe",
     "ResponsePeak",
     "UnbalanceResponse",
     "actual_margin",

@@ -14,44 +14,14 @@ import numpy as np
 
 from .._validate import finite
 from ..errors import ModelError
+from ..probes import Probe, as_probe
 from ..results import Result
 from ..units import from_rad_s, unit_label
 from .api684 import ResponsePeak, find_peaks
 
-__all__ = ["AMPLITUDE_KINDS", "DeflectedShape", "Probe", "UnbalanceResponse", "parse_probes"]
+__all__ = ["AMPLITUDE_KINDS", "DeflectedShape", "UnbalanceResponse", "parse_probes"]
 
 AMPLITUDE_KINDS = ("0-pk", "pk-pk")
-AXES = ("major", "minor")
-
-
-@dataclass(frozen=True)
-class Probe:
-    """A displacement probe at station ``x`` (m).
-
-    ``angle`` is the probe's direction in rad from +Y towards +Z (0: a Y probe, pi/2: a Z
-    probe), or "major" / "minor": the axis of the 1X orbit ellipse at that speed.
-    """
-
-    x: float
-    angle: float | str
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "x", finite("probe x", self.x))
-        if isinstance(self.angle, str):
-            if self.angle not in AXES:
-                raise ModelError(f"probe angle {self.angle!r} is not a number (rad) nor one of "
-                                 f"{', '.join(map(repr, AXES))}")
-        else:
-            object.__setattr__(self, "angle", finite("probe angle (rad)", self.angle))
-        if not self.name:
-            a = self.angle if isinstance(self.angle, str) else f"{math.degrees(self.angle):g}deg"
-            object.__setattr__(self, "name", f"x={self.x:g}m {a}")
-
-    @property
-    def angle_deg(self) -> float | str:
-        """The angle in degrees, or "major" / "minor"."""
-        return self.angle if isinstance(self.angle, str) else math.degrees(self.angle)
 
 
 def parse_probes(probes: Any, model: Any, disks: Sequence[float] = ()) -> tuple[Probe, ...]:
@@ -68,25 +38,7 @@ def parse_probes(probes: Any, model: Any, disks: Sequence[float] = ()) -> tuple[
     if isinstance(probes, Probe | dict) or (isinstance(probes, tuple) and len(probes) in (2, 3)
                                             and not isinstance(probes[0], Sequence | dict)):
         probes = [probes]
-    out = []
-    for i, p in enumerate(probes):
-        if isinstance(p, Probe):
-            out.append(p)
-        elif isinstance(p, dict):
-            unknown = set(p) - {"x", "angle", "angle_deg", "name"}
-            if unknown or "x" not in p:
-                raise ModelError(f"probes[{i}]: expected keys x, angle (rad) or angle_deg, name; "
-                                 f"got {sorted(p)}")
-            if "angle_deg" in p and not isinstance(p["angle_deg"], str):
-                angle: Any = math.radians(finite(f"probes[{i}].angle_deg", p["angle_deg"]))
-            else:
-                angle = p.get("angle", p.get("angle_deg", 0.0))
-            out.append(Probe(p["x"], angle, p.get("name", "")))
-        elif isinstance(p, Sequence) and not isinstance(p, str) and len(p) in (2, 3):
-            out.append(Probe(*p))
-        else:
-            raise ModelError(f"probes[{i}]={p!r}: give (x, angle_rad), (x, 'major'), "
-                             "(x, angle, name) or {x, angle_deg, name}")
+    out = [as_probe(p, f"probes[{i}]") for i, p in enumerate(probes)]
     for p in out:
         model.node(p.x)  # a ModelError naming the nearest nodes
     if len({p.name for p in out}) != len(out):
