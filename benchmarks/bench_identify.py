@@ -1,4 +1,4 @@
-"""Identification on the paper's example: the reduced and the simultaneous approach side by
+"""Identification on the paper's example: the nested and the simultaneous approach side by
 side, against the forward model they invert.
 
 The data: 3 speeds x 2 probes (horizontal, at the oil-film bearing and at the disk),
@@ -7,7 +7,7 @@ the Y-plane offsets at the coupling (parallel y, angular about Z) and the unbala
 disk (two components), started from zero.
 
 1. One forward evaluation: rc.static + rc.periodic_orbit (no Floquet) at the 3 speeds.
-2. rc.identify(approach="reduced"): Levenberg-Marquardt on the unknowns with the states
+2. rc.identify(approach="nested"): Levenberg-Marquardt on the unknowns with the states
    solved by Newton and exact sensitivities (the default).
 3. rc.identify(approach="simultaneous"): Ipopt on unknowns and states together (exact
    Hessian), then the same Gauss-Newton polish.
@@ -51,12 +51,12 @@ def main() -> None:
                          repeat=2)
     diff = np.max(np.abs(red.estimates - sim.estimates) / red.standard_errors)
     print(f"  forward model at 3 speeds        {1e3 * t_fwd:8.1f} ms")
-    print(f"  identify, reduced (default)      {1e3 * t_red:8.1f} ms  "
+    print(f"  identify, nested (default)       {1e3 * t_red:8.1f} ms  "
           f"({red.runs[0]['iterations']} iterations, {t_red / t_fwd:.1f} forward evaluations)"
           f"  target <= 2000 ms")
     print(f"  identify, simultaneous (Ipopt)   {1e3 * t_sim:8.1f} ms  "
           f"({sim.runs[0]['iterations']} iterations incl. polish, {sim.status})")
-    print(f"  simultaneous / reduced           {t_sim / t_red:8.2f}")
+    print(f"  simultaneous / nested            {t_sim / t_red:8.2f}")
     print(f"  answers differ by                {diff:8.1e} standard errors")
     for n, v, e in zip(red.names, red.estimates, red.standard_errors, strict=True):
         print(f"    {n:>20} = {v: .5e} +- {e:.2e}")

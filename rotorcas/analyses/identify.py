@@ -24,6 +24,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..identification import Identification, identify, run_identify
+from ..identification.solve import APPROACHES
 from ..results import Presenter, Result, register_presenter
 from ._base import Analysis, Context, OptionError, Options, option
 
@@ -102,8 +103,9 @@ class IdentifyOptions(Options):
     harmonics: int | None = option(None, help="retained harmonics H of the orbit", ge=1)
     rank_tol: float = option(1e-7, help="relative singular value below which a direction is "
                              "not identifiable", gt=0, lt=1)
-    approach: str = option("reduced", help="Gauss-Newton on the unknowns or Ipopt on all",
-                           choices=("reduced", "simultaneous"))
+    approach: str = option("nested", help="Gauss-Newton on the unknowns with the states "
+                           "solved inside, or Ipopt on all (\"reduced\": the old name of "
+                           "\"nested\")", choices=(*APPROACHES, "reduced"))
     max_iter: int = option(100, help="iteration limit", ge=1)
     misfit_p: float = option(1e-3, help="p-value of the fit's chi-square below which the fit "
                              "is flagged as a misfit (the model does not explain the data "

@@ -41,7 +41,7 @@ def run_identify(problem: Any, data_path: str | Path, out_dir: str | Path | None
         - ``stations``: unbalance stations, m;
         - ``bounds``: {name: [lower, upper]}; ``starts`` (int); ``start``: {name: value};
           ``seed``;
-        - ``harmonics`` (H of the orbit); ``rank_tol``; ``approach`` ("reduced" or
+        - ``harmonics`` (H of the orbit); ``rank_tol``; ``approach`` ("nested" or
           "simultaneous"); ``max_iter``; ``ipopt``: {option: value};
         - ``misfit_p``: the p-value of the chi-square below which the fit is flagged as
           a misfit (default 1e-3).

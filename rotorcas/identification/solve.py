@@ -4,15 +4,17 @@ Weighted least squares, ``min sum ((model - measured) / sigma)^2``, with the sta
 equilibrium and the condensed Fourier orbit of every measured speed as the model
 (:mod:`rotorcas.identification.formulation`).  Two approaches share the equations:
 
-- "reduced" (default): for the current unknowns the states of every speed are solved by
-  Newton (warm-started), and the exact sensitivities of those solves (implicit function
-  theorem, :mod:`rotorcas.identification.reduced`) drive a bounded Levenberg-Marquardt
+- "nested" (default; "reduced" before, a name that said model reduction): for the current
+  unknowns the states of every speed are solved by Newton (warm-started), nested inside the
+  iteration on the unknowns, and the exact sensitivities of those solves (implicit function
+  theorem, :mod:`rotorcas.identification.nested`) drive a bounded Levenberg-Marquardt
   iteration on the unknowns alone;
 - "simultaneous": Ipopt on unknowns and states together, the equations as equality
-  constraints, exact Hessian; then the same Gauss-Newton iteration from Ipopt's answer.
+  constraints, exact Hessian (:mod:`rotorcas.identification.simultaneous`); then the same
+  Gauss-Newton iteration from Ipopt's answer.
 
 On the paper's example (3 speeds x 2 probes, harmonics 1-3 and static positions, 2 %
-noise, four unknowns from zero) the reduced approach takes 0.2 s (8 iterations, the cost
+noise, four unknowns from zero) the nested approach takes 0.2 s (8 iterations, the cost
 of 3 forward evaluations) against 3.5 s for Ipopt (72 iterations; the same answer to
 4e-7 standard errors), 0.8 s against 8 s on a loaded machine:
 benchmarks/bench_identify.py, hence the default.  Ipopt's cost is its
@@ -29,10 +31,10 @@ from __future__ import annotations
 
 import logging
 import time
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
 from .._validate import choice, finite, fmt, positive
@@ -40,12 +42,16 @@ from ..equilibrium.common import journal_dofs
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 from .data import Measurements
-from .formulation import Fixed, Graph, build_graph, make_blocks
-from .reduced import BlockEvaluator, levenberg_marquardt
+from .formulation import Fixed, build_graph, make_blocks
+from .nested import BlockEvaluator, levenberg_marquardt
 from .result import Identification, analyse
+from .simultaneous import IPOPT_OK, SimultaneousNLP
 from .unknowns import UnknownSet, apply, build_unknowns
 
-__all__ = ["identify"]
+__all__ = ["APPROACHES", "identify"]
+
+#: the two ways of solving the least squares (see the module docstring)
+APPROACHES = ("nested", "simultaneous")
 
 log = logging.getLogger(__name__)
 
@@ -180,54 +186,6 @@ def _staged_start(rotor: Rotor, unk: UnknownSet, fixed: Fixed, data: Measurement
         solver=getattr(exc0, "solver", "") or "newton", status=getattr(exc0, "status", None))
 
 
-class Problem:
-    """The simultaneous NLP (MX graph; expanding it to SX costs ~20 s of Hessian
-    construction on the paper's example, more than the whole solve)."""
-
-    def __init__(self, graph: Graph, unknowns: UnknownSet, ipopt: Mapping[str, Any]) -> None:
-        self.graph, self.unknowns = graph, unknowns
-        z, g, r = graph.z, graph.g, graph.r
-        nth = graph.n_theta
-        self.n_theta = nth
-        # The residual sensitivities span ~1e10 (a 3X amplitude's sigma against a static
-        # position's), so Ipopt's dual infeasibility stalls at round-off, ~1e-4 scaled: accept
-        # when the objective stops changing (1e-10 relative) and let the Gauss-Newton polish
-        # (exact sensitivities) certify and finish.
-        opts: dict[str, Any] = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                                "ipopt.tol": 1e-9, "ipopt.acceptable_tol": 1e-2,
-                                "ipopt.acceptable_obj_change_tol": 1e-10,
-                                "ipopt.acceptable_iter": 3,
-                                "ipopt.max_iter": 200, "ipopt.mu_strategy": "adaptive"}
-        opts.update({k if k.startswith("ipopt.") or k == "expand" else f"ipopt.{k}": v
-                     for k, v in dict(ipopt).items()})
-        nlp: dict[str, Any] = {"x": z, "f": 0.5 * ca.dot(r, r), "g": g}
-        self.solver = ca.nlpsol("identify", "ipopt", nlp, opts)
-        lo, hi = [unknowns.lower / unknowns.scale], [unknowns.upper / unknowns.scale]
-        for blk in graph.blocks:
-            nb2 = blk.fixed.nb2
-            # the disk map keeps the journals inside; these bounds stop at eps = 0.995
-            lo += [-10 * np.ones(nb2 * (1 + blk.N))]
-            hi += [10 * np.ones(nb2 * (1 + blk.N))]
-        self.lbz, self.ubz = np.concatenate(lo), np.concatenate(hi)
-
-    def solve(self, theta: np.ndarray, states: list, blocks: list
-              ) -> tuple[np.ndarray, list, str, int]:
-        """Ipopt from (theta, states); returns (theta, states, status, iterations)."""
-        u = self.unknowns
-        z0 = np.concatenate([theta / u.scale] + [blk.scaled_states(*x)
-                                                 for blk, x in zip(blocks, states, strict=True)])
-        sol = self.solver(x0=z0, lbx=self.lbz, ubx=self.ubz, lbg=0.0, ubg=0.0)
-        stats = self.solver.stats()
-        z = np.asarray(sol["x"].full(), dtype=float).ravel()
-        out, pos = [], self.n_theta
-        for blk in blocks:
-            out.append(blk.states(z[pos : pos + blk.n_states]))
-            pos += blk.n_states
-        return (z[: self.n_theta] * u.scale, out, str(stats.get("return_status")),
-                int(stats.get("iter_count", 0)))
-
-
-
 def identify(
     rotor: Rotor,
     data: Measurements,
@@ -241,16 +199,16 @@ def identify(
     seed: int | None = 0,
     harmonics: int | None = None,
     rank_tol: float = 1e-7,
-    approach: str = "reduced",
+    approach: str = "nested",
     max_iter: int = 100,
     ipopt: Mapping[str, Any] | None = None,
     misfit_p: float = 1e-3,
 ) -> Identification:
     """Identify misalignment, unbalance (and viscosity factors) from measured vibration.
 
-    Weighted least squares, ``min 1/2 sum ((model - measured) / sigma)^2``, solved by Ipopt
-    with the static equilibrium and the condensed Fourier orbit of every speed as equality
-    constraints (see :mod:`rotorcas.identification.solve`).
+    Weighted least squares, ``min 1/2 sum ((model - measured) / sigma)^2``, with the static
+    equilibrium and the condensed Fourier orbit of every speed as the model (see
+    :mod:`rotorcas.identification.solve`).
 
     Parameters
     ----------
@@ -291,13 +249,14 @@ def identify(
     rank_tol : float
         A direction of the column-equilibrated sensitivity matrix whose singular value is
         below ``rank_tol`` times the largest is reported as not identifiable.
-    approach : {"reduced", "simultaneous"}
-        "reduced" (the default: faster, see benchmarks/bench_identify.py): the states of
+    approach : {"nested", "simultaneous"}
+        "nested" (the default: faster, see benchmarks/bench_identify.py): the states of
         every speed are solved by Newton for the current unknowns and the exact
         sensitivities (implicit function theorem) drive a bounded Levenberg-Marquardt
         (Gauss-Newton) iteration on the unknowns alone.  "simultaneous": Ipopt on unknowns
         and states together with the equations as equality constraints (exact Hessian),
         followed by the same Gauss-Newton iteration to polish the answer to round-off.
+        "reduced", the old name of "nested", is still accepted with a DeprecationWarning.
     max_iter : int
         Gauss-Newton iteration limit.  The iteration has converged when the full
         Gauss-Newton step is below 1e-6 standard errors of every unknown (1e-3 when the
@@ -350,6 +309,51 @@ def identify(
     0.000125
     """
     t0 = time.perf_counter()
+    if approach == "reduced":
+        warnings.warn('identify approach="reduced" is now called "nested" (the state solves '
+                      "nested in the iteration on the unknowns; not a model reduction)",
+                      DeprecationWarning, stacklevel=2)
+        approach = "nested"
+    misfit_p = _check_arguments(rotor, data, starts, rank_tol, misfit_p, approach, harmonics)
+    unk = build_unknowns(rotor, unknowns, couplings, stations, bounds, offsets)
+    theta0 = _start_vector(unk, start)
+    fixed = Fixed.of(rotor.model, unk)
+    theta0, H, states, refs, start_path = _staged_start(rotor, unk, fixed, data, theta0,
+                                                        harmonics, max_iter)
+    if int(data.harmonic.max()) > H:
+        raise ModelError(f"identify: harmonic {int(data.harmonic.max())}X is beyond the "
+                         f"retained H={H}; pass harmonics= larger")
+    blocks = make_blocks(fixed, data, H, refs)
+    evals = [BlockEvaluator(b) for b in blocks]
+    nlp = (SimultaneousNLP(build_graph(fixed, blocks), unk, ipopt or {})
+           if approach == "simultaneous" else None)
+    thetas = [theta0]
+    rng = np.random.default_rng(seed)
+    thetas += [_random_start(unk, rng) for _ in range(1, starts)]
+    best, runs = _fit_from_starts(rotor, unk, evals, nlp, thetas, (states, start_path),
+                                  data.speeds, H, max_iter)
+    if best is None:
+        statuses = "; ".join(f"start {r['start']}: {r['status']}" for r in runs)
+        raise ConvergenceError(
+            f"identify: no start converged ({statuses}); try more starts, tighter bounds or "
+            "a start near the expected values",
+            solver="ipopt" if nlp is not None else "gauss-newton",
+            status=runs[-1]["status"] if runs else None)
+    th, xs, r, J, info = best
+    viol = _constraint_violation(evals, xs, th, fixed)
+    result = analyse(unk, data, th, r, J, viol, info, tuple(runs), rank_tol, H,
+                     time.perf_counter() - t0, misfit_p=misfit_p,
+                     start_path=start_path if info["start"] == 0 else "random start")
+    if result.fit_ok is False:
+        # a Python caller gets the estimates back: say where it will be seen that they are
+        # the best fit of a model that does not explain the data
+        log.warning("identify: %s", result.goodness)
+    return result
+
+
+def _check_arguments(rotor: Rotor, data: Measurements, starts: int, rank_tol: float,
+                     misfit_p: float, approach: str, harmonics: int | None) -> float:
+    """ModelError naming the first bad argument; returns ``misfit_p`` as a float."""
     if not isinstance(data, Measurements):
         raise ModelError(f"identify data must be Measurements, got {type(data).__name__}")
     if len(data) == 0:
@@ -362,7 +366,7 @@ def identify(
         raise ModelError(f"identify misfit_p={fmt(misfit_p)} must be in (0, 1): the p-value "
                          "of the fit's chi-square below which it is flagged as a misfit "
                          "(default 1e-3)")
-    choice("identify approach", approach, ("reduced", "simultaneous"))
+    choice("identify approach", approach, APPROACHES)
     model = rotor.model
     if not model.bearings:
         raise ModelError("identify needs a rotor with oil-film bearings (the orbit's "
@@ -370,10 +374,6 @@ def identify(
                          "squares")
     for x in np.unique(data.x):
         model.node(float(x))
-    unk = build_unknowns(rotor, unknowns, couplings, stations, bounds, offsets)
-    theta0 = _start_vector(unk, start)
-    fixed = Fixed.of(model, unk)
-    speeds = data.speeds
     if harmonics is not None and (isinstance(harmonics, bool)
                                   or not isinstance(harmonics, int | np.integer)
                                   or harmonics < 1):
@@ -383,39 +383,37 @@ def identify(
     if harmonics is not None and int(data.harmonic.max()) > harmonics:
         raise ModelError(f"identify: harmonic {int(data.harmonic.max())}X is beyond the "
                          f"retained H={harmonics}; pass harmonics= larger")
-    theta0, H, states, refs, start_path = _staged_start(rotor, unk, fixed, data, theta0,
-                                                        harmonics, max_iter)
-    if int(data.harmonic.max()) > H:
-        raise ModelError(f"identify: harmonic {int(data.harmonic.max())}X is beyond the "
-                         f"retained H={H}; pass harmonics= larger")
-    blocks = make_blocks(fixed, data, H, refs)
-    evals = [BlockEvaluator(b) for b in blocks]
-    prob = Problem(build_graph(fixed, blocks), unk, ipopt or {}) if approach == "simultaneous" \
-        else None
-    rng = np.random.default_rng(seed)
+    return misfit_p
+
+
+#: the kept start: (theta, states per speed, residuals, their Jacobian, its runs entry)
+_Fit = tuple[np.ndarray, list, np.ndarray, np.ndarray, dict[str, Any]]
+
+
+def _fit_from_starts(rotor: Rotor, unk: UnknownSet, evals: list[BlockEvaluator],
+                     nlp: SimultaneousNLP | None, thetas: list[np.ndarray],
+                     first: tuple[dict[float, tuple], str], speeds: np.ndarray, H: int,
+                     max_iter: int) -> tuple[_Fit | None, list[dict[str, Any]]]:
+    """Fit from each start: Ipopt first when ``nlp`` is given, then the Gauss-Newton
+    iteration.  ``first`` holds the forward states at the first start (the staged start's)
+    and the path that reached them.  Returns the converged fit of the least objective (None
+    if none converged) and every start's ``{"start", "status", "iterations",
+    "objective"}``."""
+    states, start_path = first
     runs: list[dict[str, Any]] = []
-    best: tuple[float, np.ndarray, list, np.ndarray, np.ndarray, dict[str, Any]] | None = None
-    for k in range(starts):
-        th = theta0 if k == 0 else _random_start(unk, rng)
+    best: _Fit | None = None
+    for k, th in enumerate(thetas):
         try:
-            if k == 0:
-                st = states
-            else:
-                st, failed = _forward_at(rotor, unk, th, speeds, H)[1::2]
-                if failed:
-                    w, exc = next(iter(failed.items()))
-                    raise ConvergenceError(f"at {w:g} rad/s: {_bare(exc)}",
-                                           solver=exc.solver, status=exc.status)
+            st = states if k == 0 else _forward_or_raise(rotor, unk, th, speeds, H)
         except (ConvergenceError, ModelError) as exc:
             log.info("identify start %d: the forward model failed (%s); skipped", k, exc)
             runs.append({"start": k, "status": f"forward model failed: {exc}",
                          "objective": None, "iterations": 0})
             continue
-        x0 = [st[blk.speed] for blk in blocks]
-        if prob is not None:
-            th, x0, status, iters = prob.solve(th, x0, blocks)
-        else:
-            status, iters = "", 0
+        x0 = [st[e.blk.speed] for e in evals]
+        status, iters = "", 0
+        if nlp is not None:
+            th, x0, status, iters = nlp.solve(th, x0, [e.blk for e in evals])
         try:
             th, xs, r, J, it, lm_status = levenberg_marquardt(
                 evals, th, x0, unk.lower, unk.upper, unk.scale, max_iter=max_iter)
@@ -423,41 +421,40 @@ def identify(
             runs.append({"start": k, "status": f"{status} {exc}".strip(), "objective": None,
                          "iterations": iters})
             continue
-        ok = lm_status == "converged"
-        label = (f"ipopt: {status}; polish: {lm_status}" if prob is not None
+        ok = lm_status == "converged" and (nlp is None or status in IPOPT_OK)
+        label = (f"ipopt: {status}; polish: {lm_status}" if nlp is not None
                  else f"gauss-newton: {lm_status}")
-        if prob is not None:
-            ok = ok and status in _IPOPT_OK
         info: dict[str, Any] = {"start": k, "status": label, "iterations": iters + it,
                                 "objective": float(r @ r)}
         if k == 0:
             info["start_path"] = start_path
         runs.append(info)
-        if ok and (best is None or info["objective"] < best[0]):
-            best = (info["objective"], th, xs, r, J, info)
-    if best is None:
-        statuses = "; ".join(f"start {r['start']}: {r['status']}" for r in runs)
-        raise ConvergenceError(
-            f"identify: no start converged ({statuses}); try more starts, tighter bounds or "
-            "a start near the expected values",
-            solver="ipopt" if prob is not None else "gauss-newton",
-            status=runs[-1]["status"] if runs else None)
-    _, th, xs, r, J, info = best
+        if ok and (best is None or info["objective"] < best[4]["objective"]):
+            best = (th, xs, r, J, info)
+    return best, runs
+
+
+def _forward_or_raise(rotor: Rotor, unk: UnknownSet, theta: np.ndarray, speeds: np.ndarray,
+                      H: int) -> dict[float, tuple]:
+    """The forward states at a random start; ConvergenceError naming the first speed that
+    failed."""
+    states, failed = _forward_at(rotor, unk, theta, speeds, H)[1::2]
+    if failed:
+        w, exc = next(iter(failed.items()))
+        raise ConvergenceError(f"at {w:g} rad/s: {_bare(exc)}", solver=exc.solver,
+                               status=exc.status)
+    return states
+
+
+def _constraint_violation(evals: list[BlockEvaluator], xs: list, theta: np.ndarray,
+                          fixed: Fixed) -> float:
+    """The largest scaled residual of the static and the orbit equations at the answer."""
     viol = 0.0
     for e, (s_, U_) in zip(evals, xs, strict=True):
-        viol = max(viol, float(np.abs(e.static_residual(s_, th)[0]).max() / fixed.force_scale),
-                   float(np.abs(e.orbit_residual(s_, U_, th)[0]).max() / fixed.clear.min()))
-    result = analyse(unk, data, th, r, J, viol, info, tuple(runs), rank_tol, H,
-                     time.perf_counter() - t0, misfit_p=misfit_p,
-                     start_path=start_path if info["start"] == 0 else "random start")
-    if result.fit_ok is False:
-        # a Python caller gets the estimates back: say where it will be seen that they are
-        # the best fit of a model that does not explain the data
-        log.warning("identify: %s", result.goodness)
-    return result
-
-
-_IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+        viol = max(viol,
+                   float(np.abs(e.static_residual(s_, theta)[0]).max() / fixed.force_scale),
+                   float(np.abs(e.orbit_residual(s_, U_, theta)[0]).max() / fixed.clear.min()))
+    return viol
 
 
 def _start_vector(unk: UnknownSet, start: Mapping[str, float] | Sequence[float] | None

@@ -11,7 +11,7 @@ import pytest
 
 import rotorcas as rc
 from rotorcas.identification.formulation import Fixed, build_graph, make_blocks
-from rotorcas.identification.reduced import BlockEvaluator
+from rotorcas.identification.nested import BlockEvaluator
 from rotorcas.identification.solve import _forward_states
 from rotorcas.identification.unknowns import build_unknowns
 
@@ -51,7 +51,7 @@ def test_equations_hold_at_the_forward_solution(line_case):
 
 
 def test_casadi_graph_equals_the_numpy_evaluator(line_case):
-    """The simultaneous approach's CasADi graph and the reduced approach's numpy assembly
+    """The simultaneous approach's CasADi graph and the nested approach's numpy assembly
     are two implementations of the same equations."""
     _, unk, fixed, states, blocks = line_case
     graph = build_graph(fixed, blocks)

@@ -88,14 +88,18 @@ def test_layout_that_cannot_separate_is_reported(paper_rotor):
     assert fit.summary()["identifiable"] is False
 
 
-def test_simultaneous_ipopt_agrees_with_reduced(paper_rotor):
+def test_simultaneous_ipopt_agrees_with_nested(paper_rotor):
     data = rc.synthetic_measurements(paper_rotor, [500.0], [(BEARING_X, 0.0), (DISK_X, 0.0)],
                                      noise=0.02, seed=5)
-    red = rc.identify(paper_rotor, data, offsets=Y_PLANE)
+    nested = rc.identify(paper_rotor, data, offsets=Y_PLANE)
     sim = rc.identify(paper_rotor, data, offsets=Y_PLANE, approach="simultaneous")
     assert sim.status.startswith("ipopt: ")
     # the same minimum, to a small fraction of the error bars
-    assert np.all(np.abs(sim.estimates - red.estimates) <= 1e-6 * red.standard_errors)
+    assert np.all(np.abs(sim.estimates - nested.estimates) <= 1e-6 * nested.standard_errors)
+    # the old name of the default still works, and says so
+    with pytest.warns(DeprecationWarning, match="nested"):
+        old = rc.identify(paper_rotor, data, offsets=Y_PLANE, approach="reduced")
+    np.testing.assert_array_equal(old.estimates, nested.estimates)
 
 
 def test_viscosity_factor_recovered(paper_rotor):
@@ -230,7 +234,7 @@ def test_gauss_newton_finish_goes_past_the_cost_round_off():
     """Near the minimum the cost's round-off hides the decrease of a 1e-5-standard-error
     step; the polish must still finish by Gauss-Newton steps (a residual problem whose GN
     iteration converges linearly), not stop at the first step below step_tol."""
-    from rotorcas.identification.reduced import _finish, _gauss_newton_step
+    from rotorcas.identification.nested import _finish, _gauss_newton_step
 
     def residual(th):
         r = np.array([th[0] - 1.0 + 0.3 * th[1] ** 2, th[1] - 2.0, 0.4 * th[0] * th[1] - 0.5])

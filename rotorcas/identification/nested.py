@@ -1,5 +1,7 @@
-"""The reduced approach: states solved per speed by Newton, exact sensitivities by the
-implicit function theorem, Gauss-Newton / Levenberg-Marquardt on the unknowns alone.
+"""The nested approach: states solved per speed by Newton, nested inside the iteration on
+the unknowns, exact sensitivities by the implicit function theorem, Gauss-Newton /
+Levenberg-Marquardt on the unknowns alone (a reduced-space method: the states are
+eliminated, the model is not reduced).
 
 The equations are those of :class:`rotorcas.identification.formulation.SpeedBlock` in physical
 states (journal positions s, orbit samples U), assembled here in numpy from one compiled
