@@ -373,7 +373,7 @@ def static_figure(eq: Any) -> Figure:
     marked, and every journal's centre inside its clearance circle (in clearances, so that
     bearings of different clearance share one circle)."""
     model = eq.model
-    D = eq.D.reshape(-1, 4)
+    D = eq.displacements.reshape(-1, 4)
     fig = Figure(figsize=(10, 3.8), layout="constrained")
     grid = fig.add_gridspec(1, 3)
     ax = fig.add_subplot(grid[0, : 2 if eq.bearings else 3])

@@ -61,7 +61,7 @@ class StaticPresenter(Presenter):
         }
 
     def table(self, result: StaticSolution) -> dict[str, np.ndarray]:
-        D = result.D.reshape(-1, 4)
+        D = result.displacements.reshape(-1, 4)
         return {"x_m": result.model.x, "y_m": D[:, 0], "z_m": D[:, 1], "rot_y_rad": D[:, 2],
                 "rot_z_rad": D[:, 3]}
 
@@ -69,7 +69,7 @@ class StaticPresenter(Presenter):
         return "static_nodes.csv"
 
     def arrays(self, result: StaticSolution) -> dict[str, np.ndarray]:
-        return {"x": result.model.x, "D": result.D}
+        return {"x": result.model.x, "D": result.displacements}  # D_0, the paper's name
 
     def figures(self, result: StaticSolution, **kw: Any) -> dict[str, Any]:
         """The deflected shaft line and the journal centres (static.png)."""

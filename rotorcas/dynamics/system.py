@@ -265,7 +265,7 @@ def dynamic_system(
         )
     builder = system_builder(model, nonlinearity)
     params = [JournalParameters.of_state(b, equilibrium.speed) for b in equilibrium.bearings]
-    system = builder.build(speed, params, equilibrium.D, equilibrium)
+    system = builder.build(speed, params, equilibrium.displacements, equilibrium)
     if modes is None:
         return system
     from .reduction import craig_bampton, reduction_error

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -81,8 +82,10 @@ class StaticSolution(Result):
     ----------
     speed : float
         Spin speed, rad/s (the films depend on it).
-    D : ndarray (n_dofs,)
-        Static displacement of every DOF (D_0), m and rad.
+    displacements : ndarray (n_dofs,)
+        Static displacement of every DOF (the paper's D_0), m and rad.  (``D``, its old
+        name, still reads it with a DeprecationWarning: ``D`` is the damping matrix of a
+        :class:`~rotorcas.dynamics.DynamicSystem`.)
     multipliers : ndarray (n_ties,)
         Lagrange multipliers of the coupling ties (eq. 19b), four per coupling in DOF order
         (y, z, rot_y, rot_z), N or N m.
@@ -109,7 +112,7 @@ class StaticSolution(Result):
     """
 
     speed: float
-    D: np.ndarray
+    displacements: np.ndarray
     multipliers: np.ndarray
     misalignment_forces: np.ndarray
     static_forces: np.ndarray
@@ -125,4 +128,11 @@ class StaticSolution(Result):
     def displacement(self, x: float) -> np.ndarray:
         """(y, z, rot_y, rot_z) at station ``x`` (the shaft node there)."""
         n = self.model.node(x)
-        return self.D[4 * n : 4 * n + 4].copy()
+        return self.displacements[4 * n : 4 * n + 4].copy()
+
+    @property
+    def D(self) -> np.ndarray:
+        """Deprecated: :attr:`displacements`."""
+        warnings.warn("StaticSolution.D is now StaticSolution.displacements (D is the damping "
+                      "matrix of a DynamicSystem)", DeprecationWarning, stacklevel=2)
+        return self.displacements

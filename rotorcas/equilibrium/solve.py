@@ -90,7 +90,7 @@ def static(
     F_ma = -model.tie_forces(lam_ties)
     return StaticSolution(
         speed=float(speed),
-        D=D,
+        displacements=D,
         multipliers=lam_ties,
         misalignment_forces=F_ma,
         static_forces=load + F_ma,
@@ -116,7 +116,7 @@ def _solve(model: Model, speed: float, load: np.ndarray, method: str, tol: float
         return D, lam, 1, "direct KKT solve", 0.0
     s0 = None
     if warm_start is not None and model.bearings:
-        s0 = warm_start.D[journal_dofs(model)]
+        s0 = warm_start.displacements[journal_dofs(model)]
     return ipopt_equilibrium(model, speed, load, tol, max_iter, s0)
 
 
@@ -132,7 +132,7 @@ def _newton(model: Model, speed: float, load: np.ndarray, tol: float, max_iter: 
     (not a journal beyond eps_max), the paper's scheme on the full inflated system decides.
     """
     statics = condensed_statics(model)
-    s0 = None if warm_start is None else warm_start.D[journal_dofs(model)]
+    s0 = None if warm_start is None else warm_start.displacements[journal_dofs(model)]
     try:
         _, D, lam, it, res = statics.solve_full(speed, None, s0, tol, max_iter)
         return D, lam, it, "converged", res
@@ -141,7 +141,7 @@ def _newton(model: Model, speed: float, load: np.ndarray, tol: float, max_iter: 
             raise
     x0 = None
     if warm_start is not None:
-        x0 = np.concatenate([warm_start.D, _all_multipliers(warm_start)])
+        x0 = np.concatenate([warm_start.displacements, _all_multipliers(warm_start)])
     return newton_equilibrium(model, speed, load, tol, max_iter, x0)
 
 

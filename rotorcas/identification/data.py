@@ -310,7 +310,7 @@ def synthetic_measurements(
             ca_, sa = np.cos(angle), np.sin(angle)
             if static:
                 n = model.node(p.x)
-                v = ca_ * eq.D[4 * n] + sa * eq.D[4 * n + 1]
+                v = ca_ * eq.displacements[4 * n] + sa * eq.displacements[4 * n + 1]
                 sig = noise * abs(v) + noise_floor
                 meas = v + sig * rng.standard_normal() if sig > 0 else v
                 rows.append((w, p.x, angle, "static", 0, meas, 0.0,

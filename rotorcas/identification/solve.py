@@ -87,7 +87,7 @@ def _forward_at(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray, speeds: n
         N = 2 * int(H) + 1  # type: ignore[arg-type]
         t = (2 * np.pi / w) * np.arange(N) / N
         U = (orb.q(t) @ orb.system.E.T).T
-        states[w] = (eqs[w].D[jd], U)
+        states[w] = (eqs[w].displacements[jd], U)
         Kb = np.zeros((jd.size, jd.size))
         Cb = np.zeros_like(Kb)
         for j, b in enumerate(eqs[w].bearings):

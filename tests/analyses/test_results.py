@@ -201,8 +201,8 @@ def test_plot_returns_named_figures(results):
     shaft, journals = fig.axes
     y_line, z_line = shaft.lines[:2]
     np.testing.assert_array_equal(y_line.get_xdata(), eq.model.x)
-    np.testing.assert_allclose(y_line.get_ydata(), 1e6 * eq.D[0::4], rtol=1e-15)
-    np.testing.assert_allclose(z_line.get_ydata(), 1e6 * eq.D[1::4], rtol=1e-15)
+    np.testing.assert_allclose(y_line.get_ydata(), 1e6 * eq.displacements[0::4], rtol=1e-15)
+    np.testing.assert_allclose(z_line.get_ydata(), 1e6 * eq.displacements[1::4], rtol=1e-15)
     b = eq.bearings[0]
     clearance = eq.model.bearings[0][2].clearance
     marker = journals.lines[1]

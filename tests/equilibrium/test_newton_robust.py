@@ -45,7 +45,7 @@ def test_full_newton_agrees_with_the_condensed_solve(pattern, value):
     D, _, _, status, _ = newton_equilibrium(model, 500.0, model.gravity_load.copy())
     assert status == "converged"
     jd = journal_dofs(model)
-    np.testing.assert_allclose(D[jd], eq.D[jd], rtol=1e-8, atol=1e-14)
+    np.testing.assert_allclose(D[jd], eq.displacements[jd], rtol=1e-8, atol=1e-14)
 
 
 def test_heavy_disk_is_a_film_overload_not_a_traceback():

@@ -59,8 +59,9 @@ def test_superposition_in_both_planes():
              "pa": dict(parallel=(1e-3, -5e-4), angular=(1e-3, 2e-3))}
     sols = {k: rc.static(misaligned_line(**v)) for k, v in cases.items()}
     # the stiff coupling springs (1e12 N/m) condition the KKT system to ~1e9
-    np.testing.assert_allclose(sols["pa"].D, sols["p"].D + sols["a"].D, rtol=1e-7,
-                               atol=1e-8 * np.abs(sols["pa"].D).max())
+    D = {k: sol.displacements for k, sol in sols.items()}
+    np.testing.assert_allclose(D["pa"], D["p"] + D["a"], rtol=1e-7,
+                               atol=1e-8 * np.abs(D["pa"]).max())
     np.testing.assert_allclose(sols["pa"].multipliers, sols["p"].multipliers
                                + sols["a"].multipliers, rtol=1e-7, atol=1e-6)
     # Z plane: rot_y = -dz/dx, so an angular offset rot_y turns the driven part upwards:
@@ -96,8 +97,8 @@ def test_linear_ipopt_multipliers_equal_kkt():
     KKT = np.block([[m.K.toarray(), A.T], [A, np.zeros((A.shape[0], A.shape[0]))]])
     sc = 1.0 / np.sqrt(np.maximum(np.abs(np.diag(KKT)), 1.0))
     kappa = np.linalg.cond(KKT * sc[:, None] * sc[None, :])
-    atol = kappa * np.finfo(float).eps * np.abs(kkt.D).max()
-    np.testing.assert_allclose(ipo.D, kkt.D, rtol=1e-8, atol=atol)
+    atol = kappa * np.finfo(float).eps * np.abs(kkt.displacements).max()
+    np.testing.assert_allclose(ipo.displacements, kkt.displacements, rtol=1e-8, atol=atol)
     for a, b in zip(ipo.reactions, kkt.reactions, strict=True):
         np.testing.assert_allclose(a.force, b.force, rtol=1e-8)
         np.testing.assert_allclose(a.moment, b.moment, rtol=1e-8, atol=1e-10)
@@ -125,7 +126,8 @@ def test_determinate_journal_equals_single_bearing_equilibrium():
 
 
 def assert_same(a, b, rtol=1e-8):
-    np.testing.assert_allclose(a.D, b.D, rtol=rtol, atol=rtol * np.abs(a.D).max())
+    np.testing.assert_allclose(a.displacements, b.displacements, rtol=rtol,
+                               atol=rtol * np.abs(a.displacements).max())
     if a.multipliers.size:
         np.testing.assert_allclose(a.multipliers, b.multipliers, rtol=rtol,
                                    atol=rtol * np.abs(a.multipliers).max())
@@ -227,3 +229,16 @@ def test_rotor_on_one_bearing_is_unsupported():
 def test_speed_required_with_films():
     with pytest.raises(rc.ModelError, match="speed"):
         rc.static(three_support_rotor(), speed=0.0)
+
+
+def test_D_is_the_old_name_of_displacements():
+    # D is the damping matrix of a DynamicSystem; the static one is `displacements`
+    r = rc.Rotor()
+    r.shaft(np.linspace(0.0, 1.0, 5), diameter=D)
+    r.support(0.0, "pinned")
+    r.support(1.0, "pinned")
+    eq = rc.static(r)
+    with pytest.warns(DeprecationWarning, match="displacements"):
+        old = eq.D
+    assert old is eq.displacements
+    np.testing.assert_array_equal(eq.displacement(0.5), eq.displacements[8:12])

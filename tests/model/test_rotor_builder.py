@@ -152,7 +152,7 @@ def test_rotor_pickles_without_its_compiled_functions():
                                        clearance=30e-6, viscosity=0.03))
     eq = rc.static(rotor, 300.0)
     copy = pickle.loads(pickle.dumps(rotor))
-    np.testing.assert_array_equal(rc.static(copy, 300.0).D, eq.D)
+    np.testing.assert_array_equal(rc.static(copy, 300.0).displacements, eq.displacements)
 
 
 def _journal(d, kind=rc.ShortBearing):

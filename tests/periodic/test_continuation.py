@@ -128,4 +128,4 @@ def test_a_rotor_without_films_is_refused_with_the_sweep_to_use_and_its_statics_
         rc.continuation(r, speeds=(200.0, 260.0), nonlinearity="linear", step=20.0)
     s, D, it = condensed_statics(r.model).solve(300.0)
     assert s.size == 0 and it == 0
-    np.testing.assert_allclose(D, rc.static(r).D, rtol=0, atol=1e-12 * np.abs(D).max())
+    np.testing.assert_allclose(D, rc.static(r).displacements, rtol=0, atol=1e-12 * np.abs(D).max())

@@ -79,12 +79,12 @@ def test_condensed_static_newton_matches_algorithm_2_4a(name, speed):
     model = rotor.model
     D, lam, _, status, _ = newton_equilibrium(model, speed, model.gravity_load.copy())
     assert status == "converged"
-    np.testing.assert_allclose(eq.D, D, rtol=0, atol=1e-10 * np.abs(D).max())
+    np.testing.assert_allclose(eq.displacements, D, rtol=0, atol=1e-10 * np.abs(D).max())
     nf = model.fixed.size
     np.testing.assert_allclose(eq.multipliers, lam[nf:], rtol=0,
                                atol=1e-10 * max(np.abs(lam).max(), 1.0))
     warm = rc.static(rotor, speed=speed, warm_start=rc.static(rotor, speed=0.98 * speed))
-    np.testing.assert_allclose(warm.D, D, rtol=0, atol=1e-10 * np.abs(D).max())
+    np.testing.assert_allclose(warm.displacements, D, rtol=0, atol=1e-10 * np.abs(D).max())
 
 
 def test_journal_records_of_both_builders_agree_and_round_trip(train_rotor):
