@@ -7,7 +7,10 @@ bearings (:mod:`rotorcas.bearings`), the static equilibrium with misalignment
 orbits (:mod:`rotorcas.periodic`).
 """
 
-from . import bearings, units
+# analyses: the declarations, with the presenters of the periodic orbit and the branch
+# (rotorcas.periodic does not register them itself), so that every result presents itself
+# once rotorcas is imported
+from . import analyses, bearings, units
 from ._version import __version__ as __version__
 from .bearings import FiniteBearing, ShortBearing
 from .dynamics import Simulation, simulate
@@ -50,6 +53,7 @@ __all__ = [
     "StaticSolution",
     "SweepTable",
     "UnbalanceResponse",
+    "analyses",
     "bearings",
     "campbell",
     "continuation",

@@ -1,15 +1,18 @@
-"""Post-processing: harmonic amplitudes over whole revolutions, orbit metrics."""
+"""Post-processing: harmonic amplitudes over whole revolutions, orbit metrics, and the
+stations and rows in which the results report their harmonics."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
 from .errors import ModelError
 
-__all__ = ["Harmonics", "harmonics_from_samples", "harmonics_of_signal"]
+__all__ = ["Harmonics", "bearing_records", "harmonic_rows", "harmonics_from_samples",
+           "harmonics_of_signal", "stations"]
 
 
 @dataclass(frozen=True)
@@ -79,3 +82,38 @@ def harmonics_from_samples(
     k = np.arange(c.shape[0])
     c = c * np.exp(-1j * k[:, None] * (2 * np.pi / span) * tg[0])
     return harmonics_of_signal(c, speed, n, revolutions)
+
+
+def bearing_records(model: Any) -> list[tuple[float, Any]]:
+    """(x, film model) of every oil-film bearing of an assembled model, in axial order."""
+    out = []
+    for rec in model.bearings:
+        x = getattr(rec, "x", None)
+        brg = getattr(rec, "model", None)
+        if x is None:  # a (node, x, model) record
+            x, brg = rec[1], rec[2]
+        out.append((float(x), brg))
+    return out
+
+
+def stations(model: Any) -> list[float]:
+    """The journals and the unbalance stations, where the results report harmonics."""
+    xs = [x for x, _ in bearing_records(model)]
+    for rec in model.unbalances:
+        node = getattr(rec, "node", None)
+        node = rec[0] if node is None else node
+        xs.append(float(model.x[node]))
+    return sorted(set(xs))
+
+
+def harmonic_rows(obj: Any, xs: list[float], n: int = 3) -> list[dict[str, Any]]:
+    """1X..nX of ``obj.harmonics(x, n)`` at each station, as summary rows (zero-to-peak
+    amplitudes)."""
+    rows = []
+    for x in xs:
+        h = obj.harmonics(x, n)
+        rows.append({"x_m": x, "amplitude_y_m": h.amplitude[:, 0].tolist(),
+                     "amplitude_z_m": h.amplitude[:, 1].tolist(),
+                     "phase_y_rad": h.phase[:, 0].tolist(), "phase_z_rad": h.phase[:, 1].tolist(),
+                     "mean_y_m": float(h.mean[0]), "mean_z_m": float(h.mean[1])})
+    return rows

@@ -20,10 +20,13 @@ it one contract:
     what ``rotorcas run`` writes for that analysis (arrays ``.npz``, ``.csv``, figures ``.png``).
 
 The code behind these lives in a :class:`Presenter` registered for the result class
-(:func:`register_presenter`), kept in :mod:`rotorcas.analyses` next to the declaration of the
-analysis that makes the result, so the result modules stay about the numbers.  A result class
-of a new analysis either registers a presenter the same way or defines the methods itself
-(its own methods win over the mixin's).
+(:func:`register_presenter`) beside it, in the result's own module, when that module is
+imported (``StaticPresenter`` in :mod:`rotorcas.equilibrium.solution`, ``ModesPresenter`` in
+:mod:`rotorcas.eigen.modes`, ...), so that a result presents itself whatever else is
+imported; this module, at the bottom of the package, imports none of them.  A result class
+either registers a presenter that way or defines the methods itself (its own methods win over
+the mixin's), as :class:`~rotorcas.UnbalanceResponse` and :class:`~rotorcas.Identification`
+do.
 
 Examples
 --------
@@ -133,23 +136,24 @@ class Presenter:
         return paths
 
 
-#: the attribute of a result class that holds its presenter (on the class itself, not in a
-#: module-level table: a test runner that imports this module a second time, as pytest's
-#: importlib mode does when it collects the module's doctests, would otherwise register into
-#: one table and look up in the other)
+#: the attribute of a result class that holds its presenter: the registry is the classes
+#: themselves, not a module-level table, because a test runner that imports this module a
+#: second time (as pytest's importlib mode can, importing the file by its path to collect
+#: its doctests) would register into one table and look up in the other
 _PRESENTER_ATTR = "_rotorcas_presenter"
 
 
 def register_presenter(cls: type, presenter: Presenter) -> Presenter:
-    """Present instances of ``cls`` (and its subclasses) with ``presenter``."""
+    """Present instances of ``cls`` (and its subclasses) with ``presenter``.
+
+    Call it beside the class, in the module that defines it (or in one that module's
+    package always imports), so that the presenter is there as soon as the class is."""
     setattr(cls, _PRESENTER_ATTR, presenter)
     return presenter
 
 
 def presenter_for(result: Any) -> Presenter:
     """The presenter registered for ``type(result)`` or a base class (a generic one if none)."""
-    import rotorcas.analyses  # noqa: F401  (registers the presenters of the declared analyses)
-
     for cls in type(result).__mro__:
         found = cls.__dict__.get(_PRESENTER_ATTR)
         if found is not None:

@@ -70,9 +70,9 @@ from ._validate import choice, finite, fmt, positive
 from .errors import ModelError
 from .model.rotor import Rotor
 from .problem import Problem
-from .results import Result
+from .results import Presenter, Result, register_presenter
 
-__all__ = ["POINT_ERRORS", "SweepTable", "sweep"]
+__all__ = ["POINT_ERRORS", "SweepPresenter", "SweepTable", "sweep"]
 
 ANALYSES = ("static", "periodic")
 
@@ -343,3 +343,35 @@ def _retry_failed(runner: _Runner, grid: list[list[_Point]], speeds: list[float]
                 rescued += not p.reason
         if not rescued:
             return
+
+
+class SweepPresenter(Presenter):
+    """The tidy table itself; the journal locus (fig. 7) for a static sweep."""
+
+    name = "sweep"
+    headline = ("n_rows",)
+
+    def summary(self, tab: SweepTable) -> dict[str, Any]:
+        fails = tab.failures
+        out: dict[str, Any] = {"rows": tab.n_rows, "csv": "sweep.csv", "analysis": tab.analysis,
+                               "points": tab.n_points, "failed_points": len(fails)}
+        if fails:
+            out["failures"] = fails
+        return out
+
+    def table(self, tab: SweepTable) -> dict[str, np.ndarray]:
+        return dict(tab.columns)
+
+    def figures(self, tab: SweepTable, x: float | None = None, **kw: Any) -> dict[str, Any]:
+        from .plot import journal_locus_figure
+
+        if tab.analysis != "static" or not tab.clearances or not tab.n_rows:
+            return {}
+        x0, clearance = tab.clearances[0] if x is None else next(
+            c for c in tab.clearances if abs(c[0] - x) < 1e-9)
+        sel = tab.columns["bearing_x_m"] == x0
+        sub = SweepTable({k: v[sel] for k, v in tab.columns.items()})
+        return {"journal_locus": journal_locus_figure(sub, clearance, **kw)}
+
+
+register_presenter(SweepTable, SweepPresenter())

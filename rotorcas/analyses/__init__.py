@@ -1,4 +1,4 @@
-"""Every analysis declared once: function, options, problem-file table, CLI, presentation.
+"""Every analysis declared once: function, options, problem-file table, CLI, printout.
 
 One module per analysis (:mod:`.static`, :mod:`.modal`, :mod:`.campbell`, :mod:`.response`,
 :mod:`.simulate`, :mod:`.periodic`, :mod:`.continuation`, :mod:`.sweep`, :mod:`.identify`).
@@ -10,9 +10,15 @@ Each holds
   subcommand ``rotorcas name PROBLEM`` gets one flag per field;
 - ``run(context, options) -> result``, which calls the public function;
 - ``echo(result, summary) -> lines`` for the command's printout;
-- a :class:`rotorcas.results.Presenter` registered for the result class: the summary, the
-  table (``to_dataframe`` / ``to_csv``), the arrays, the figures and ``save``;
 - ``ANALYSIS = Analysis(...)``, the declaration.
+
+The result presents itself (summary, table, arrays, figures, ``save``): a
+:class:`rotorcas.results.Presenter` registered beside the result class, in its own module
+(:class:`rotorcas.equilibrium.solution.StaticPresenter`, ...), or methods the class defines
+itself (:class:`rotorcas.UnbalanceResponse`, :class:`rotorcas.Identification`).  The
+periodic orbit's and the branch's presenters are still declared here (:mod:`.periodic`,
+:mod:`.continuation`); :mod:`rotorcas` imports this package, so they are registered
+whenever rotorcas is imported.
 
 The runner (:func:`rotorcas.runner.run_problem`) is a loop over :data:`ANALYSES` in this
 order; the CLI builds its subcommands from them; :mod:`rotorcas.problem` validates the tables
@@ -20,10 +26,28 @@ with them.
 
 Adding an analysis (e.g. ``[response]`` for ``rc.unbalance_response``)
 --------------------------------------------------------------------------
-1. Write ``rotorcas/analyses/response.py``::
+1. Give the result class its presentation, beside it (``rotorcas/response/result.py``)::
+
+       from ..results import Presenter, Result, register_presenter
+
+       @dataclass(frozen=True, repr=False)
+       class UnbalanceResponse(Result):
+           ...
+
+       class ResponsePresenter(Presenter):
+           name = "response"
+           def summary(self, r): return {...}             # units in the key names
+           def table(self, r): return {"speed_rad_s": r.speeds, ...}
+           def figures(self, r, **kw): return {"bode": ...}
+
+       register_presenter(UnbalanceResponse, ResponsePresenter())
+
+   (or define ``summary``, ``table``, ``plot`` and ``save`` on the class itself, as the
+   real ``UnbalanceResponse`` does: its own methods win over those of the
+   :class:`~rotorcas.results.Result` mixin).
+2. Write ``rotorcas/analyses/response.py``::
 
        from dataclasses import dataclass
-       from ..results import Presenter, register_presenter
        from ._base import Analysis, Options, option
 
        @dataclass(frozen=True)
@@ -36,22 +60,12 @@ Adding an analysis (e.g. ``[response]`` for ``rc.unbalance_response``)
            from ..response import unbalance_response
            return unbalance_response(ctx.rotor, **opts.kwargs())
 
-       class ResponsePresenter(Presenter):
-           name = "response"
-           def summary(self, r): return {...}             # units in the key names
-           def table(self, r): return {"speed_rad_s": r.speeds, ...}
-           def figures(self, r, **kw): return {"bode": ...}
-
        ANALYSIS = Analysis("response", ResponseOptions, function=..., run=run,
                            help="unbalance response over speed",
                            echo=lambda r, s: [f"response: ..."])
 
-   and register the presenter where the result class is importable
-   (``register_presenter(UnbalanceResponse, ResponsePresenter())``, at the bottom of the
-   module).  The result class derives from :class:`rotorcas.results.Result` (one line:
-   ``@dataclass(frozen=True, repr=False) class UnbalanceResponse(Result)``).
-2. Add ``"response"`` to :data:`MODULES` below (its place is the run order).
-3. Tests: a table of good and bad settings through ``rotorcas check``, and ``save()`` against
+3. Add ``"response"`` to :data:`MODULES` below (its place is the run order).
+4. Tests: a table of good and bad settings through ``rotorcas check``, and ``save()`` against
    what ``rotorcas run`` writes (see tests/analyses/).
 
 An analysis with inputs that are not options (``rotorcas identify PROBLEM --data CSV``) adds

@@ -1,4 +1,5 @@
-"""``[campbell]``: modal frequencies over speed (``rc.campbell``) and their presentation."""
+"""``[campbell]``: modal frequencies over speed (``rc.campbell``); the result presents itself
+(:class:`rotorcas.eigen.campbell.CampbellPresenter`)."""
 
 from __future__ import annotations
 
@@ -8,12 +9,11 @@ from typing import Any
 import numpy as np
 
 from ..eigen.campbell import Campbell, campbell
-from ..results import Presenter, register_presenter, to_plain
-from ..units import FREQUENCY_UNITS, from_rad_s
+from ..units import FREQUENCY_UNITS
 from ._base import SPEED, Analysis, Context, Options, option
 from ._common import check_speed_grid, speed_grid
 
-__all__ = ["ANALYSIS", "CampbellOptions", "CampbellPresenter"]
+__all__ = ["ANALYSIS", "CampbellOptions"]
 
 
 @dataclass(frozen=True)
@@ -40,43 +40,6 @@ class CampbellOptions(Options):
 def run(ctx: Context, opts: CampbellOptions) -> Campbell:
     ctx.options["campbell"] = opts
     return campbell(ctx.rotor, opts.grid(), n_modes=opts.n_modes, order=opts.order)
-
-
-class CampbellPresenter(Presenter):
-    """Critical speeds; the tracked frequencies as the table and the diagram."""
-
-    name = "campbell"
-
-    def summary(self, c: Campbell) -> dict[str, Any]:
-        return to_plain({"critical_speeds_rad_s": [x.speed for x in c.critical_speeds],
-                "critical_whirl": [x.whirl for x in c.critical_speeds],
-                "critical_speeds": [
-                    {"speed_rad_s": x.speed, "speed_rpm": from_rad_s(x.speed, "rpm"),
-                     "mode": x.mode + 1, "whirl": x.whirl, "order": x.order,
-                     "log_decrement": x.log_decrement} for x in c.critical_speeds],
-                "instability_onset": [
-                    {"speed_rad_s": o.speed, "speed_rpm": from_rad_s(o.speed, "rpm"),
-                     "mode": o.mode + 1, "whirl": o.whirl, "frequency_rad_s": o.frequency,
-                     "becomes": "stable" if o.gains else "unstable"}
-                    for o in c.instability_onset],
-                "stable": list(c.stable)})
-
-    def table(self, c: Campbell) -> dict[str, np.ndarray]:
-        out = {"speed_rad_s": c.speeds}
-        for j in range(c.frequencies.shape[1]):
-            out[f"mode{j + 1}_rad_s"] = c.frequencies[:, j]
-        return out
-
-    def arrays(self, c: Campbell) -> dict[str, np.ndarray]:
-        return {"speeds": c.speeds, "frequencies": c.frequencies}
-
-    def figures(self, c: Campbell, **kw: Any) -> dict[str, Any]:
-        from ..plot import campbell_figure
-
-        return {"campbell": campbell_figure(c, **kw)}
-
-
-register_presenter(Campbell, CampbellPresenter())
 
 
 def figure_kw(ctx: Context) -> dict[str, Any]:

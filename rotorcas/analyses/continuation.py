@@ -10,9 +10,9 @@ import numpy as np
 
 from ..dynamics import NONLINEARITIES
 from ..periodic.continuation import Branch, continuation
+from ..post import stations
 from ..results import Presenter, register_presenter
 from ._base import SPEED, Analysis, Context, OptionError, Options, option
-from ._common import stations
 
 __all__ = ["ANALYSIS", "BranchPresenter", "ContinuationOptions"]
 

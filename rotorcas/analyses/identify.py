@@ -5,7 +5,8 @@
 :func:`rotorcas.identify.run_identify`'s; the result
 (:class:`rotorcas.identify.Identification`) writes itself (``identification_summary.json``,
 ``identification.csv`` with the estimates, standard errors and correlations,
-``identification_residuals.csv`` and the figures), and the presenter here delegates to it.
+``identification_residuals.csv`` and the figures): it defines the methods of the
+:class:`~rotorcas.results.Result` contract itself.
 
 ``rotorcas run`` identifies only when the table names a data file; otherwise the section
 of summary.json says it was skipped and why.
@@ -28,7 +29,7 @@ from ..identification.solve import APPROACHES
 from ..results import Presenter, Result, register_presenter
 from ._base import Analysis, Context, OptionError, Options, option
 
-__all__ = ["ANALYSIS", "IdentifyOptions", "IdentifyPresenter", "Skipped"]
+__all__ = ["ANALYSIS", "IdentifyOptions", "Skipped"]
 
 UNKNOWNS = ("misalignment", "unbalance", "viscosity")
 OFFSETS = ("parallel_y", "parallel_z", "angular_y", "angular_z")
@@ -165,27 +166,6 @@ def run(ctx: Context, opts: IdentifyOptions) -> Identification | Skipped:
     if not path.is_file():
         raise ModelError(f"{file}: [identify] key 'data': {path} is not a file")
     return run_identify(ctx.rotor, path, None, **opts.kwargs())
-
-
-class IdentifyPresenter(Presenter):
-    """Delegates to the Identification's own summary, table, figures and save."""
-
-    name = "identification"
-
-    def summary(self, r: Identification) -> dict[str, Any]:
-        return r.summary()
-
-    def table(self, r: Identification) -> dict[str, np.ndarray]:
-        return r.table()
-
-    def figures(self, r: Identification, **kw: Any) -> dict[str, Any]:
-        return r.plot(**kw)
-
-    def save(self, r: Identification, directory: Path, /, **kw: Any) -> list[Path]:
-        return r.save(directory)
-
-
-register_presenter(Identification, IdentifyPresenter())
 
 
 def echo(r: Identification | Skipped, s: dict[str, Any]) -> list[str]:

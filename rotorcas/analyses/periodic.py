@@ -9,9 +9,10 @@ import numpy as np
 
 from ..dynamics import NONLINEARITIES
 from ..periodic.steady import METHODS, PeriodicOrbit, periodic_orbit
+from ..post import harmonic_rows, stations
 from ..results import Presenter, register_presenter
 from ._base import SPEED, Analysis, Context, Options, option
-from ._common import harmonic_lines, harmonic_rows, stations
+from ._common import harmonic_lines
 
 __all__ = ["ANALYSIS", "OrbitPresenter", "PeriodicOptions"]
 
@@ -90,7 +91,7 @@ class OrbitPresenter(Presenter):
     def figures(self, orb: PeriodicOrbit, x: float | None = None, transient: Any = None,
                 **kw: Any) -> dict[str, Any]:
         """``transient``: a Simulation at the same speed, drawn over the orbit."""
-        from .. import plot
+        from ..plot import orbit_figure, spectrum_figure
 
         xs = _stations(orb)
         if x is None and not xs:
@@ -100,10 +101,10 @@ class OrbitPresenter(Presenter):
         if transient is not None and abs(transient.speed - orb.speed) < 1e-12:
             curves["transient (last revolution)"] = transient.orbit(x0, revolutions=1)
         return {
-            "orbit": plot.orbit_figure(curves, f"orbit at x = {x0:g} m"),
-            "spectrum": plot.spectrum_figure(orb.period * np.arange(256) / 256,
-                                             orb.orbit(x0, 256)[:, 0], orb.speed,
-                                             f"Y spectrum at x = {x0:g} m (periodic)"),
+            "orbit": orbit_figure(curves, f"orbit at x = {x0:g} m"),
+            "spectrum": spectrum_figure(orb.period * np.arange(256) / 256,
+                                        orb.orbit(x0, 256)[:, 0], orb.speed,
+                                        f"Y spectrum at x = {x0:g} m (periodic)"),
         }
 
 

@@ -3,8 +3,9 @@
 The result (:class:`rotorcas.response.UnbalanceResponse`) writes itself: ``response.json``
 (the summary with the API 684 table), the tidy ``response.csv`` (one row per speed and probe,
 amplitude and phase lag with their units in the column names), ``response.npz`` and the
-figures (Bode, polar, deflected shape, API 684 table).  The presenter here delegates to those
-methods, so ``resp.save(dir)`` is what ``rotorcas run`` writes.
+figures (Bode, polar, deflected shape, API 684 table): it defines the methods of the
+:class:`~rotorcas.results.Result` contract itself, so ``resp.save(dir)`` is what ``rotorcas
+run`` writes and no presenter is needed.
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -22,12 +22,11 @@ from ..errors import ModelError
 from ..probes import AXES
 from ..response import UnbalanceResponse, unbalance_response
 from ..response.result import AMPLITUDE_KINDS, parse_probes
-from ..results import Presenter, register_presenter
 from ..units import FREQUENCY_UNITS
 from ._base import SPEED, Analysis, Context, OptionError, Options, option
 from ._common import check_speed_grid, speed_grid
 
-__all__ = ["ANALYSIS", "ResponseOptions", "ResponsePresenter", "parse_probe_table"]
+__all__ = ["ANALYSIS", "ResponseOptions", "parse_probe_table"]
 
 
 def _number(key: str, v: Any) -> float:
@@ -144,27 +143,6 @@ def figure_kw(ctx: Context) -> dict[str, Any]:
     if opts.shape_speed is not None:
         kw["speed"] = opts.shape_speed
     return kw
-
-
-class ResponsePresenter(Presenter):
-    """Delegates to the result's own summary, tidy table, figures and save."""
-
-    name = "response"
-
-    def summary(self, r: UnbalanceResponse) -> dict[str, Any]:
-        return r.summary()
-
-    def table(self, r: UnbalanceResponse) -> dict[str, np.ndarray]:
-        return r.columns()
-
-    def figures(self, r: UnbalanceResponse, **kw: Any) -> dict[str, Any]:
-        return r.plot(**kw)
-
-    def save(self, r: UnbalanceResponse, directory: Path, /, **kw: Any) -> list[Path]:
-        return r.save(directory, **kw)
-
-
-register_presenter(UnbalanceResponse, ResponsePresenter())
 
 
 def echo(r: UnbalanceResponse, s: dict[str, Any]) -> list[str]:

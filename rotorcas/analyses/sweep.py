@@ -1,4 +1,5 @@
-"""``[sweep]``: a grid of speeds x misalignments (``rc.sweep``) and its presentation.
+"""``[sweep]``: a grid of speeds x misalignments (``rc.sweep``); the table presents itself
+(:class:`rotorcas.sweeps.SweepPresenter`).
 
 A sweep with points that failed (rows with NaN and a reason) is saved and is "partial": its
 summary says how many points failed and why, and ``rotorcas`` exits 4 after the other
@@ -10,14 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from ..dynamics import NONLINEARITIES
-from ..results import Presenter, register_presenter
 from ..sweeps import ANALYSES, SweepTable, sweep
 from ._base import SPEED, Analysis, Context, Options, option
 
-__all__ = ["ANALYSIS", "SweepOptions", "SweepPresenter"]
+__all__ = ["ANALYSIS", "SweepOptions"]
 
 
 @dataclass(frozen=True)
@@ -49,38 +47,6 @@ def run(ctx: Context, opts: SweepOptions) -> SweepTable:
     if kw["misalignments"] is not None:
         kw["misalignments"] = list(kw["misalignments"])
     return sweep(ctx.problem, list(speeds), progress=ctx.bar("sweep"), **kw)
-
-
-class SweepPresenter(Presenter):
-    """The tidy table itself; the journal locus (fig. 7) for a static sweep."""
-
-    name = "sweep"
-    headline = ("n_rows",)
-
-    def summary(self, tab: SweepTable) -> dict[str, Any]:
-        fails = tab.failures
-        out: dict[str, Any] = {"rows": tab.n_rows, "csv": "sweep.csv", "analysis": tab.analysis,
-                               "points": tab.n_points, "failed_points": len(fails)}
-        if fails:
-            out["failures"] = fails
-        return out
-
-    def table(self, tab: SweepTable) -> dict[str, np.ndarray]:
-        return dict(tab.columns)
-
-    def figures(self, tab: SweepTable, x: float | None = None, **kw: Any) -> dict[str, Any]:
-        from ..plot import journal_locus_figure
-
-        if tab.analysis != "static" or not tab.clearances or not tab.n_rows:
-            return {}
-        x0, clearance = tab.clearances[0] if x is None else next(
-            c for c in tab.clearances if abs(c[0] - x) < 1e-9)
-        sel = tab.columns["bearing_x_m"] == x0
-        sub = SweepTable({k: v[sel] for k, v in tab.columns.items()})
-        return {"journal_locus": journal_locus_figure(sub, clearance, **kw)}
-
-
-register_presenter(SweepTable, SweepPresenter())
 
 
 def echo(tab: SweepTable, s: dict[str, Any]) -> list[str]:

@@ -3,17 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from ..errors import ModelError
-from ..post import Harmonics, harmonics_from_samples
-from ..results import Result
+from ..post import Harmonics, harmonic_rows, harmonics_from_samples, stations
+from ..results import Presenter, Result, register_presenter
 from .spectrum import Peaks, spectrum_peaks, window_revolutions
 from .system import DynamicSystem
 
-__all__ = ["Simulation"]
+__all__ = ["Simulation", "SimulationPresenter"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -155,3 +155,83 @@ class Simulation(Result):
                              "longer run or fewer revolutions")
         return spectrum_peaks(self.t, self.displacement(x), self.velocity(x), self.speed,
                               self.revolutions, period, n, max_order, threshold)
+
+
+def _stations(sim: Simulation) -> list[float]:
+    return stations(sim.system.model) if sim.system.model is not None else []
+
+
+class SimulationPresenter(Presenter):
+    """Harmonics 1X-3X, the spectrum's peaks (subharmonic and non-synchronous ones with
+    their order of the spin speed) and the period (revolutions) at the journals and
+    unbalances; the displacement history there."""
+
+    name = "simulate"
+    headline = ("speed",)
+    units: ClassVar[dict[str, str]] = {"speed": "rad/s", "steady_change": ""}
+
+    def summary(self, sim: Simulation) -> dict[str, Any]:
+        start: dict[str, Any] = {k: sim.info[k] for k in ("x0", "x0_scale") if k in sim.info}
+        return {"speed_rad_s": sim.speed, "method": sim.method,
+                "nonlinearity": sim.system.nonlinearity, "steps": int(sim.t.size - 1),
+                "t_end_s": float(sim.t[-1]), "steady": sim.steady,
+                "steady_change": sim.steady_change, "period_multiple": sim.period_multiple,
+                "window_revolutions": sim.window, "completed": sim.completed, **start,
+                "harmonics": self._harmonics(sim), "peaks": self._peaks(sim), **sim.stats}
+
+    @staticmethod
+    def _harmonics(sim: Simulation) -> list[dict[str, Any]]:
+        try:
+            return harmonic_rows(sim, _stations(sim))
+        except ModelError:
+            if sim.completed:
+                raise
+            return []  # stopped (Ctrl-C) before one window of revolutions
+
+    @staticmethod
+    def _peaks(sim: Simulation) -> list[dict[str, Any]]:
+        """The spectral peaks at each station (largest first, zero-to-peak)."""
+        rows = []
+        try:
+            for x in _stations(sim):
+                p = sim.peaks(x)
+                rows.append({"x_m": x, "order": p.order.tolist(),
+                             "frequency_rad_s": p.frequency.tolist(),
+                             "amplitude_y_m": p.amplitude[:, 0].tolist(),
+                             "amplitude_z_m": p.amplitude[:, 1].tolist()})
+        except ModelError:
+            if sim.completed:
+                raise
+            return []
+        return rows
+
+    def table(self, sim: Simulation) -> dict[str, np.ndarray]:
+        out = {"t_s": sim.t}
+        for x in _stations(sim):
+            d = sim.displacement(x)
+            out[f"y_{x:g}_m"] = d[:, 0]
+            out[f"z_{x:g}_m"] = d[:, 1]
+        return out
+
+    def arrays(self, sim: Simulation) -> dict[str, np.ndarray]:
+        return {"t": sim.t, "q": sim.q}
+
+    def figures(self, sim: Simulation, x: float | None = None, **kw: Any) -> dict[str, Any]:
+        from ..plot import evolution_figure, orbit_figure, spectrum_figure
+
+        xs = _stations(sim)
+        if x is None and not xs:
+            return {}
+        x0 = xs[0] if x is None else x
+        tt, dd = sim.resampled(x0)
+        return {
+            "orbit_transient": orbit_figure({"transient (last revolutions)": sim.orbit(x0)},
+                                            f"orbit at x = {x0:g} m (transient)"),
+            "spectrum_transient": spectrum_figure(
+                tt, dd[:, 0], sim.speed, f"Y spectrum at x = {x0:g} m (transient)"),
+            "evolution": evolution_figure(sim.t, sim.displacement(x0)[:, 0],
+                                          f"evolution at x = {x0:g} m"),
+        }
+
+
+register_presenter(Simulation, SimulationPresenter())

@@ -14,7 +14,8 @@ from scipy.optimize import brentq, linear_sum_assignment
 from .._validate import finite, nonnegative
 from ..errors import ModelError
 from ..model.rotor import Rotor
-from ..results import Result
+from ..results import Presenter, Result, register_presenter, to_plain
+from ..units import from_rad_s
 from .modes import (
     SPARSE_FROM,
     STABILITY_TOL,
@@ -27,7 +28,7 @@ from .modes import (
 )
 from .refine import refine_root
 
-__all__ = ["Campbell", "CriticalSpeed", "InstabilityOnset", "campbell"]
+__all__ = ["Campbell", "CampbellPresenter", "CriticalSpeed", "InstabilityOnset", "campbell"]
 
 
 @dataclass(frozen=True)
@@ -350,3 +351,40 @@ def _onsets(branch: _BranchPicker, zeta: np.ndarray) -> list[InstabilityOnset]:
             out.append(InstabilityOnset(s, j, str(branch.whirl[a, j]), float(lam.imag),
                                         gains=bool(sign[a] < 0)))
     return sorted(out, key=lambda c: c.speed)
+
+
+class CampbellPresenter(Presenter):
+    """Critical speeds; the tracked frequencies as the table and the diagram."""
+
+    name = "campbell"
+
+    def summary(self, c: Campbell) -> dict[str, Any]:
+        return to_plain({"critical_speeds_rad_s": [x.speed for x in c.critical_speeds],
+                "critical_whirl": [x.whirl for x in c.critical_speeds],
+                "critical_speeds": [
+                    {"speed_rad_s": x.speed, "speed_rpm": from_rad_s(x.speed, "rpm"),
+                     "mode": x.mode + 1, "whirl": x.whirl, "order": x.order,
+                     "log_decrement": x.log_decrement} for x in c.critical_speeds],
+                "instability_onset": [
+                    {"speed_rad_s": o.speed, "speed_rpm": from_rad_s(o.speed, "rpm"),
+                     "mode": o.mode + 1, "whirl": o.whirl, "frequency_rad_s": o.frequency,
+                     "becomes": "stable" if o.gains else "unstable"}
+                    for o in c.instability_onset],
+                "stable": list(c.stable)})
+
+    def table(self, c: Campbell) -> dict[str, np.ndarray]:
+        out = {"speed_rad_s": c.speeds}
+        for j in range(c.frequencies.shape[1]):
+            out[f"mode{j + 1}_rad_s"] = c.frequencies[:, j]
+        return out
+
+    def arrays(self, c: Campbell) -> dict[str, np.ndarray]:
+        return {"speeds": c.speeds, "frequencies": c.frequencies}
+
+    def figures(self, c: Campbell, **kw: Any) -> dict[str, Any]:
+        from ..plot import campbell_figure
+
+        return {"campbell": campbell_figure(c, **kw)}
+
+
+register_presenter(Campbell, CampbellPresenter())

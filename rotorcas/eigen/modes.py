@@ -10,7 +10,7 @@ same speed (computed unless one is given).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import scipy.sparse as sp
@@ -19,12 +19,12 @@ from .._validate import nonnegative
 from ..errors import ModelError
 from ..model.assembly import Model
 from ..model.rotor import Rotor
-from ..results import Result
+from ..results import Presenter, Result, register_presenter
 from .certify import faster_roots_cannot_grow
 from .refine import bandwidth
 from .roots import _inverse, _oscillatory, _solve_all, _solve_sparse
 
-__all__ = ["STABILITY_TOL", "Modes", "linear_system", "lowest_modes", "modal",
+__all__ = ["STABILITY_TOL", "Modes", "ModesPresenter", "linear_system", "lowest_modes", "modal",
            "rigid_body_count"]
 
 #: A root grows (unstable) when Re(lambda) > STABILITY_TOL |lambda|, i.e. its damping ratio
@@ -415,3 +415,43 @@ def _modes(model: Model, speed: float, lam: np.ndarray, shapes: np.ndarray,
         eigenvalue_bounds=bounds,
         lowest_verdict=verdict,
     )
+
+
+class ModesPresenter(Presenter):
+    """Frequencies, damping ratios and whirl; the first four mode shapes drawn."""
+
+    name = "modal"
+    units: ClassVar[dict[str, str]] = {"speed": "rad/s"}
+
+    def summary(self, m: Modes) -> dict[str, Any]:
+        return {"speed_rad_s": m.speed, "stable": m.stable, "stability_from": verdict_basis(m),
+                "modes": [
+            {"frequency_rad_s": float(f), "damping_ratio": float(z), "whirl": w}
+            for f, z, w in zip(m.frequencies, m.damping_ratios, m.whirl, strict=True)]}
+
+    def table(self, m: Modes) -> dict[str, np.ndarray]:
+        return {"frequency_rad_s": m.frequencies, "damping_ratio": m.damping_ratios,
+                "whirl_ratio": m.whirl_ratio}
+
+    def figures(self, m: Modes, modes: int = 4, **kw: Any) -> dict[str, Any]:
+        """``rotor=``: draw its bearings, disks and supports on the shapes (the run does)."""
+        from ..plot import mode_shape_figure
+
+        if not m.frequencies.size:
+            return {}
+        return {"mode_shapes": mode_shape_figure(m, list(range(min(modes, m.frequencies.size))),
+                                                 **kw)}
+
+
+register_presenter(Modes, ModesPresenter())
+
+
+def verdict_basis(m: Modes) -> str:
+    """What ``m.stable`` was judged from, in words for the summary."""
+    if m.all_eigenvalues is not None:
+        return "every eigenvalue"
+    if m.stable is False:
+        return "a growing root among the lowest"
+    if m.stable:
+        return "the lowest roots, and a proof that the others cannot grow"
+    return "unknown: only the lowest roots were computed and the proof for the others failed"

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..results import Result
 from .data import Measurements
 from .unknowns import UnknownSet
 
@@ -53,8 +54,8 @@ class Identifiability:
         return self.rank == self.n_unknowns
 
 
-@dataclass(frozen=True)
-class Identification:
+@dataclass(frozen=True, repr=False)
+class Identification(Result):
     """The answer of :func:`rotorcas.identify`.
 
     Attributes
@@ -392,15 +393,16 @@ class Identification:
             figs["static"] = fig
         return figs
 
-    def save(self, directory: str | Path) -> list[Path]:
-        """Write summary.json, identification.csv (+ residuals) and the figures (PNG)."""
+    def save(self, directory: str | Path, **plot_kw: Any) -> list[Path]:
+        """Write summary.json, identification.csv (+ residuals) and the figures (PNG;
+        ``plot_kw`` goes to :meth:`plot`)."""
         out = Path(directory)
         out.mkdir(parents=True, exist_ok=True)
         paths = [out / "identification_summary.json"]
         paths[0].write_text(json.dumps(self.summary(), indent=2))
         p = self.to_csv(out / "identification.csv")
         paths += [p, p.with_name(p.stem + "_residuals.csv")]
-        for name, fig in self.plot().items():
+        for name, fig in self.plot(**plot_kw).items():
             f = out / f"identification_{name}.png"
             fig.savefig(f, dpi=110)
             paths.append(f)

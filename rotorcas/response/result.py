@@ -235,6 +235,11 @@ class UnbalanceResponse(Result):
             cols["stable"] = list(np.asarray(self.stable, dtype=bool)) * len(self.probes)
         return {k: np.asarray(v) for k, v in cols.items()}
 
+    def table(self) -> dict[str, np.ndarray]:
+        """The result's table (the :class:`~rotorcas.results.Result` contract): the tidy
+        :meth:`columns`."""
+        return self.columns()
+
     def to_dataframe(self) -> Any:
         """The tidy table as a pandas DataFrame (pandas is optional)."""
         try:

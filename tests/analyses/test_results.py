@@ -240,3 +240,35 @@ def test_csv_fast_path_writes_the_same_text(tmp_path):
     # mixed with booleans: the csv module, booleans as true/false
     text = write_csv(tmp_path / "b.csv", {"x_m": [0.5, 1.5], "stable": [True, False]}).read_text()
     assert text == "x_m,stable\n0.5,true\n1.5,false\n"
+
+
+def test_presenters_live_beside_their_results():
+    """Each result class presents itself from its own module (the periodic orbit and the
+    branch, whose package does not register them yet, from their analyses), and the
+    bottom module results.py imports no part of the package."""
+    import ast
+
+    import rotorcas.results as results
+    from rotorcas.analyses.identify import Skipped
+    from rotorcas.results import Result, presenter_for
+
+    beside = [rc.StaticSolution, rc.Modes, rc.Campbell, rc.Simulation, rc.SweepTable, Skipped]
+    for cls in beside:
+        pres = cls.__dict__["_rotorcas_presenter"]
+        assert type(pres).__module__ == cls.__module__, cls
+    for cls in (rc.PeriodicOrbit, rc.Branch):
+        assert type(cls.__dict__["_rotorcas_presenter"]).__module__.startswith(
+            "rotorcas.analyses."), cls
+    # these two define the Result contract themselves, no presenter needed
+    for cls in (rc.UnbalanceResponse, rc.Identification):
+        assert issubclass(cls, Result) and "_rotorcas_presenter" not in cls.__dict__
+        for name in ("summary", "table", "plot", "save", "to_csv", "to_dataframe",
+                     "__repr__"):
+            assert name in cls.__dict__, (cls, name)
+    assert type(presenter_for(object())).__name__ == "Presenter"
+    tree = ast.parse(Path(results.__file__).read_text())
+    inside = [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
+              and (n.level or (n.module or "").startswith("rotorcas"))]
+    inside += [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names
+               if a.name.startswith("rotorcas")]
+    assert not inside, inside

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas.analyses.simulate import SimulationPresenter, echo
+from rotorcas.analyses.simulate import echo
+from rotorcas.dynamics.simulation import SimulationPresenter
 from rotorcas.dynamics.spectrum import period_multiple, spectrum_peaks
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
