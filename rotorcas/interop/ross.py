@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import itertools
 import logging
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -121,6 +122,21 @@ def from_ross(rs_rotor: Any, speed: float | None = None, gravity: float = 9.81) 
     ross = _ross()
     if speed is not None:
         speed = nonnegative("from_ross speed", speed)
+    _refuse_unconvertible(ross, rs_rotor)
+    pos = np.asarray(rs_rotor.nodes_pos, dtype=float)
+    shafts = list(rs_rotor.shaft_elements)
+    beam, alpha, beta = _beam_and_damping(rs_rotor, shafts)
+    rotor = Rotor(beam=beam, gravity=gravity)
+    _add_shafts(rotor, shafts, pos)
+    if alpha or beta:
+        rotor.damping(alpha=alpha, beta=beta)
+    _add_masses(rotor, rs_rotor, pos)
+    _add_springs(rotor, rs_rotor, pos, speed)
+    return rotor
+
+
+def _refuse_unconvertible(ross: Any, rs_rotor: Any) -> None:
+    """ModelError naming the first ROSS element of a kind rotorcas has no equivalent of."""
     for el in rs_rotor.elements:
         kind = type(el).__name__
         if isinstance(el, ross.MagneticBearingElement):
@@ -131,8 +147,10 @@ def from_ross(rs_rotor: Any, speed: float | None = None, gravity: float = 9.81) 
             raise ModelError(f"ROSS {_name(el)}: {kind} has no rotorcas equivalent (rotorcas "
                              "couplings are two beam halves and a flexible part, see "
                              "Rotor.coupling)")
-    pos = np.asarray(rs_rotor.nodes_pos, dtype=float)
-    shafts = list(rs_rotor.shaft_elements)
+
+
+def _beam_and_damping(rs_rotor: Any, shafts: list[Any]) -> tuple[str, float, float]:
+    """The one beam theory and the one Rayleigh (alpha, beta) of the shaft elements."""
     if not shafts:
         raise ModelError("the ROSS rotor has no shaft elements")
     flags = {(bool(s.shear_effects), bool(s.rotary_inertia)) for s in shafts}
@@ -152,7 +170,11 @@ def from_ross(rs_rotor: Any, speed: float | None = None, gravity: float = 9.81) 
         raise ModelError(f"ROSS shaft elements have alpha={alpha}: ROSS applies it to the "
                          "shaft's mass only, rotorcas's alpha to the whole mass matrix (disks "
                          "too); set alpha=0 or model the damping with beta")
-    rotor = Rotor(beam=_BEAMS[flag], gravity=gravity)
+    return _BEAMS[flag], alpha, beta
+
+
+def _add_shafts(rotor: Rotor, shafts: list[Any], pos: np.ndarray) -> None:
+    """One rotorcas shaft per ROSS shaft element (uniform, gyroscopic, Cowper, unloaded)."""
     materials: dict[str, Material] = {}
     for s in shafts:
         if s.odl != s.odr or s.idl != s.idr:
@@ -172,8 +194,10 @@ def from_ross(rs_rotor: Any, speed: float | None = None, gravity: float = 9.81) 
         x0, x1 = pos[s.n], pos[s.n + 1]
         rotor.shaft([x0, x1], diameter=float(s.odl), inner_diameter=float(s.idl),
                     material=_material(s.material, materials))
-    if alpha or beta:
-        rotor.damping(alpha=alpha, beta=beta)
+
+
+def _add_masses(rotor: Rotor, rs_rotor: Any, pos: np.ndarray) -> None:
+    """The ROSS disks, and the point masses on shaft nodes."""
     n_shaft = len(pos)
     for d in rs_rotor.disk_elements:
         if type(d).__name__ != "DiskElement":
@@ -187,6 +211,11 @@ def from_ross(rs_rotor: Any, speed: float | None = None, gravity: float = 9.81) 
             raise ModelError(f"ROSS {_name(p)}: mx={p.mx} differs from my={p.my}; a rotorcas "
                              "point mass is the same in Y and Z")
         rotor.point_mass(float(pos[p.n]), mass=float(p.mx))
+
+
+def _add_springs(rotor: Rotor, rs_rotor: Any, pos: np.ndarray, speed: float | None) -> None:
+    """Each linear ROSS bearing or seal as a rotorcas spring to ground (its K, C at
+    ``speed`` when they depend on frequency)."""
     for b in rs_rotor.bearing_elements:
         if type(b).__name__ not in _LINEAR_BEARINGS:
             raise ModelError(f"ROSS {_name(b)}: {type(b).__name__} has no rotorcas equivalent;"
@@ -197,7 +226,6 @@ def from_ross(rs_rotor: Any, speed: float | None = None, gravity: float = 9.81) 
         K, C = _coefficients(b, speed)
         rotor.spring(float(pos[b.n]), kyy=K[0, 0], kyz=K[0, 1], kzy=K[1, 0], kzz=K[1, 1],
                      cyy=C[0, 0], cyz=C[0, 1], czy=C[1, 0], czz=C[1, 1])
-    return rotor
 
 
 def read_ross(path: str | Path, speed: float | None = None, gravity: float = 9.81) -> Rotor:
@@ -272,6 +300,32 @@ def to_ross(
     """
     ross = _ross()
     speed = nonnegative("to_ross speed", speed)
+    _check_for_ross(rotor, support_stiffness)
+    parts = _chain(rotor)
+    node_x = np.asarray([parts[0][1]] + [p[2] for p in parts])
+    elements = _shaft_line(ross, rotor, parts, coupling_length)
+
+    def node(x: float) -> int:
+        # a station of the shaft, never the CLH/CRH node at the same place: the first match
+        # in axial order is the driving side, the shaft nodes come from the beam parts
+        i = int(np.argmin(np.abs(node_x - x)))
+        if abs(node_x[i] - x) > 1e-9:
+            raise ModelError(f"to_ross: no node at x={x:g} m")
+        return i
+
+    disks = [ross.DiskElement(n=node(dk.x), m=dk.mass, Id=dk.Id, Ip=dk.Ip,
+                              tag=f"disk@{dk.x:g}") for dk in rotor.disks]
+    # ROSS's PointMass belongs to a bearing's node; a disk with no inertia is the same
+    # lateral mass anywhere on the shaft
+    disks += [ross.DiskElement(n=node(p.x), m=p.mass, Id=0.0, Ip=0.0, tag=f"mass@{p.x:g}")
+              for p in rotor.point_masses]
+    bearings = _supports(ross, rotor, node, support_stiffness)
+    bearings += _films(ross, rotor, node, speed, equilibrium)
+    return ross.Rotor(elements, disk_elements=disks, bearing_elements=bearings)
+
+
+def _check_for_ross(rotor: Rotor, support_stiffness: float | None) -> None:
+    """ModelError naming the first part of ``rotor`` that ROSS cannot represent."""
     if any(s.kind == "clamped" for s in rotor.supports):
         x = next(s.x for s in rotor.supports if s.kind == "clamped")
         raise ModelError(f"to_ross: the clamped support at x={x:g} m fixes rotations, which a "
@@ -284,12 +338,17 @@ def to_ross(
         if spr.k_rot or spr.c_rot:
             raise ModelError(f"to_ross: the spring at x={spr.x:g} m has a rotational part "
                              f"(k_rot={spr.k_rot}, c_rot={spr.c_rot}) that ROSS bearings lack")
-    alpha, beta = rotor.rayleigh
+    alpha, _ = rotor.rayleigh
     if alpha and (rotor.disks or rotor.point_masses):
         raise ModelError(f"to_ross: Rayleigh alpha={alpha} multiplies the whole mass matrix in "
                          "rotorcas (disks too) but only the shaft's in ROSS; use beta only")
-    parts = _chain(rotor)
-    node_x = [parts[0][1]] + [p[2] for p in parts]
+
+
+def _shaft_line(ross: Any, rotor: Rotor, parts: list[tuple[str, float, float, Any]],
+                coupling_length: float) -> list[Any]:
+    """The ROSS shaft and coupling elements of the chain ``parts`` (:func:`_chain`): a beam
+    part is a ShaftElement, a coupling's flexible part a massless CouplingElement."""
+    alpha, beta = rotor.rayleigh
     mats: dict[Material, Any] = {}
 
     def material(m: Material) -> Any:
@@ -313,21 +372,13 @@ def to_ross(
             L=b - a, idl=di, odl=d, material=material(spec.material or rotor.material),
             shear_effects=rotor.beam == "timoshenko", rotary_inertia=rotor.beam != "euler",
             gyroscopic=True, shear_method_calc="cowper", alpha=alpha, beta=beta))
+    return elements
 
-    def node(x: float) -> int:
-        # a station of the shaft, never the CLH/CRH node at the same place: the first match
-        # in axial order is the driving side, the shaft nodes come from the beam parts
-        i = int(np.argmin(np.abs(np.asarray(node_x) - x)))
-        if abs(node_x[i] - x) > 1e-9:
-            raise ModelError(f"to_ross: no node at x={x:g} m")
-        return i
 
-    disks = [ross.DiskElement(n=node(dk.x), m=dk.mass, Id=dk.Id, Ip=dk.Ip,
-                              tag=f"disk@{dk.x:g}") for dk in rotor.disks]
-    # ROSS's PointMass belongs to a bearing's node; a disk with no inertia is the same
-    # lateral mass anywhere on the shaft
-    disks += [ross.DiskElement(n=node(p.x), m=p.mass, Id=0.0, Ip=0.0, tag=f"mass@{p.x:g}")
-              for p in rotor.point_masses]
+def _supports(ross: Any, rotor: Rotor, node: Callable[[float], int],
+              support_stiffness: float | None) -> list[Any]:
+    """The springs as ROSS bearings, and the pinned supports as bearings of
+    ``support_stiffness``."""
     bearings = []
     for spr in rotor.springs:
         bearings.append(ross.BearingElement(
@@ -337,19 +388,28 @@ def to_ross(
         k = float(support_stiffness)  # type: ignore[arg-type]
         bearings.append(ross.BearingElement(n=node(sup.x), kxx=k, kyy=k, cxx=0.0,
                                             tag=f"pinned@{sup.x:g}"))
-    if rotor.bearing_specs:
-        if equilibrium is None:
-            from ..equilibrium import static
+    return bearings
 
-            equilibrium = static(rotor, speed=speed)
-        for spec, brg in zip(rotor.bearings, equilibrium.bearings, strict=True):
-            K, C = np.asarray(brg.K, dtype=float), np.asarray(brg.C, dtype=float)
-            bearings.append(ross.BearingElement(
-                n=node(spec.x), kxx=K[0, 0], kxy=K[0, 1], kyx=K[1, 0], kyy=K[1, 1],
-                cxx=C[0, 0], cxy=C[0, 1], cyx=C[1, 0], cyy=C[1, 1], tag=f"film@{spec.x:g}"))
-            log.info("film at x=%g m: K=%s N/m, C=%s N s/m at %g rad/s", spec.x, K.tolist(),
-                     C.tolist(), speed)
-    return ross.Rotor(elements, disk_elements=disks, bearing_elements=bearings)
+
+def _films(ross: Any, rotor: Rotor, node: Callable[[float], int], speed: float,
+           equilibrium: Any) -> list[Any]:
+    """Each oil film as a ROSS bearing with its K and C at the static equilibrium of
+    ``speed`` (``equilibrium``, or solved here)."""
+    if not rotor.bearing_specs:
+        return []
+    if equilibrium is None:
+        from ..equilibrium import static
+
+        equilibrium = static(rotor, speed=speed)
+    bearings = []
+    for spec, brg in zip(rotor.bearings, equilibrium.bearings, strict=True):
+        K, C = np.asarray(brg.K, dtype=float), np.asarray(brg.C, dtype=float)
+        bearings.append(ross.BearingElement(
+            n=node(spec.x), kxx=K[0, 0], kxy=K[0, 1], kyx=K[1, 0], kyy=K[1, 1],
+            cxx=C[0, 0], cxy=C[0, 1], cyx=C[1, 0], cyy=C[1, 1], tag=f"film@{spec.x:g}"))
+        log.info("film at x=%g m: K=%s N/m, C=%s N s/m at %g rad/s", spec.x, K.tolist(),
+                 C.tolist(), speed)
+    return bearings
 
 
 def lateral_frequencies(rs_rotor: Any, speed: float, n: int | None = None) -> np.ndarray:
