@@ -2,8 +2,8 @@
 
 ``rotorcas identify PROBLEM.toml --data MEASUREMENTS.csv`` (or ``data = "m.csv"`` in the
 ``[identify]`` table, resolved against the problem file's folder).  The work is
-:func:`rotorcas.identify.run_identify`'s; the result
-(:class:`rotorcas.identify.Identification`) writes itself (``identification_summary.json``,
+:func:`rotorcas.identification.run_identify`'s; the result
+(:class:`rotorcas.Identification`) writes itself (``identification_summary.json``,
 ``identification.csv`` with the estimates, standard errors and correlations,
 ``identification_residuals.csv`` and the figures): it defines the methods of the
 :class:`~rotorcas.results.Result` contract itself.
