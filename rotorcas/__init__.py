@@ -7,7 +7,10 @@ bearings (:mod:`rotorcas.bearings`), the static equilibrium with misalignment
 orbits (:mod:`rotorcas.periodic`).
 """
 
-from . import bearings, units
+# analyses: the declarations, with the presenters of the periodic orbit and the branch
+# (rotorcas.periodic does not register them itself), so that every result presents itself
+# once rotorcas is imported
+from . import analyses, bearings, units
 from ._version import __version__ as __version__
 from .bearings import FiniteBearing, ShortBearing
 from .dynamics import Simulation, simulate
@@ -16,11 +19,12 @@ from .eigen.modes import Modes, modal
 from .eigen.ucs import critical_speed_map
 from .equilibrium import StaticSolution, static
 from .errors import ConvergenceError, FilmOverloadError, ModelError, RotorcasError
-from .identification import Identification, Measurements, Probe, identify, synthetic_measurements
+from .identification import Identification, Measurements, identify, synthetic_measurements
 from .interop import from_ross, to_ross
 from .model import STEEL, Material, Rotor
 from .periodic import PeriodicOrbit, periodic_orbit
 from .periodic.continuation import Bifurcation, Branch, continuation
+from .probes import Probe
 from .problem import Problem, load_problem, save_problem
 from .response import UnbalanceResponse, unbalance_response
 from .sweeps import SweepTable, sweep
@@ -49,6 +53,7 @@ __all__ = [
     "StaticSolution",
     "SweepTable",
     "UnbalanceResponse",
+    "analyses",
     "bearings",
     "campbell",
     "continuation",

@@ -2,10 +2,11 @@
 
 ``rotorcas identify PROBLEM.toml --data MEASUREMENTS.csv`` (or ``data = "m.csv"`` in the
 ``[identify]`` table, resolved against the problem file's folder).  The work is
-:func:`rotorcas.identify.run_identify`'s; the result
-(:class:`rotorcas.identify.Identification`) writes itself (``identification_summary.json``,
+:func:`rotorcas.identification.run_identify`'s; the result
+(:class:`rotorcas.Identification`) writes itself (``identification_summary.json``,
 ``identification.csv`` with the estimates, standard errors and correlations,
-``identification_residuals.csv`` and the figures), and the presenter here delegates to it.
+``identification_residuals.csv`` and the figures): it defines the methods of the
+:class:`~rotorcas.results.Result` contract itself.
 
 ``rotorcas run`` identifies only when the table names a data file; otherwise the section
 of summary.json says it was skipped and why.
@@ -24,10 +25,11 @@ import numpy as np
 
 from ..errors import ModelError
 from ..identification import Identification, identify, run_identify
+from ..identification.solve import APPROACHES
 from ..results import Presenter, Result, register_presenter
 from ._base import Analysis, Context, OptionError, Options, option
 
-__all__ = ["ANALYSIS", "IdentifyOptions", "IdentifyPresenter", "Skipped"]
+__all__ = ["ANALYSIS", "IdentifyOptions", "Skipped"]
 
 UNKNOWNS = ("misalignment", "unbalance", "viscosity")
 OFFSETS = ("parallel_y", "parallel_z", "angular_y", "angular_z")
@@ -102,8 +104,9 @@ class IdentifyOptions(Options):
     harmonics: int | None = option(None, help="retained harmonics H of the orbit", ge=1)
     rank_tol: float = option(1e-7, help="relative singular value below which a direction is "
                              "not identifiable", gt=0, lt=1)
-    approach: str = option("reduced", help="Gauss-Newton on the unknowns or Ipopt on all",
-                           choices=("reduced", "simultaneous"))
+    approach: str = option("nested", help="Gauss-Newton on the unknowns with the states "
+                           "solved inside, or Ipopt on all (\"reduced\": the old name of "
+                           "\"nested\")", choices=(*APPROACHES, "reduced"))
     max_iter: int = option(100, help="iteration limit", ge=1)
     misfit_p: float = option(1e-3, help="p-value of the fit's chi-square below which the fit "
                              "is flagged as a misfit (the model does not explain the data "
@@ -163,27 +166,6 @@ def run(ctx: Context, opts: IdentifyOptions) -> Identification | Skipped:
     if not path.is_file():
         raise ModelError(f"{file}: [identify] key 'data': {path} is not a file")
     return run_identify(ctx.rotor, path, None, **opts.kwargs())
-
-
-class IdentifyPresenter(Presenter):
-    """Delegates to the Identification's own summary, table, figures and save."""
-
-    name = "identification"
-
-    def summary(self, r: Identification) -> dict[str, Any]:
-        return r.summary()
-
-    def table(self, r: Identification) -> dict[str, np.ndarray]:
-        return r.table()
-
-    def figures(self, r: Identification, **kw: Any) -> dict[str, Any]:
-        return r.plot(**kw)
-
-    def save(self, r: Identification, directory: Path, /, **kw: Any) -> list[Path]:
-        return r.save(directory)
-
-
-register_presenter(Identification, IdentifyPresenter())
 
 
 def echo(r: Identification | Skipped, s: dict[str, Any]) -> list[str]:
