@@ -22,7 +22,8 @@ it one contract:
 The code behind these lives in a :class:`Presenter` registered for the result class
 (:func:`register_presenter`) beside it, in the result's own module, when that module is
 imported (``StaticPresenter`` in :mod:`rotorcas.equilibrium.solution`, ``ModesPresenter`` in
-:mod:`rotorcas.eigen.modes`, ...), so that a result presents itself whatever else is
+:mod:`rotorcas.eigen.modes`, the periodic orbit's and the branch's in
+:mod:`rotorcas.periodic.presenters`, ...), so that a result presents itself whatever else is
 imported; this module, at the bottom of the package, imports none of them.  A result class
 either registers a presenter that way or defines the methods itself (its own methods win over
 the mixin's), as :class:`~rotorcas.UnbalanceResponse` and :class:`~rotorcas.Identification`

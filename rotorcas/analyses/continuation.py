@@ -6,15 +6,11 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from ..dynamics import NONLINEARITIES
 from ..periodic.continuation import Branch, continuation
-from ..post import stations
-from ..results import Presenter, register_presenter
 from ._base import SPEED, Analysis, Context, OptionError, Options, option
 
-__all__ = ["ANALYSIS", "BranchPresenter", "ContinuationOptions"]
+__all__ = ["ANALYSIS", "ContinuationOptions"]
 
 
 @dataclass(frozen=True)
@@ -81,47 +77,6 @@ def run(ctx: Context, opts: ContinuationOptions) -> Branch:
                         progress=ctx.bar("continuation", start=speeds[0]), **kw)
 
 
-def _station(br: Branch, x: float | None) -> float | None:
-    if x is not None:
-        return x
-    xs = stations(br.model) if br.model is not None else []
-    return xs[0] if xs else None
-
-
-class BranchPresenter(Presenter):
-    """Points, bifurcations; 1X-3X amplitudes at the first journal over speed."""
-
-    name = "continuation"
-
-    def summary(self, br: Branch) -> dict[str, Any]:
-        return {"points": int(br.speeds.size), "completed": br.completed, "message": br.message,
-                "last_speed_rad_s": float(br.speeds[-1]) if br.speeds.size else None,
-                "bifurcations": [{"speed_rad_s": b.speed, "kind": b.kind}
-                                 for b in br.bifurcations]}
-
-    def table(self, br: Branch, x: float | None = None) -> dict[str, np.ndarray]:
-        out: dict[str, np.ndarray] = {"speed_rad_s": br.speeds, "stable": br.stable}
-        x0 = _station(br, x)
-        if x0 is None:
-            return out
-        for h in (1, 2, 3):
-            a = br.amplitude(x0, h)
-            out[f"amp{h}x_y_m"] = a[:, 0]
-            out[f"amp{h}x_z_m"] = a[:, 1]
-        return out
-
-    def arrays(self, br: Branch) -> dict[str, np.ndarray]:
-        return {"speeds": br.speeds, "coefficients": br.coefficients,
-                "multipliers": br.multipliers, "stable": br.stable}
-
-    def figures(self, br: Branch, x: float | None = None, **kw: Any) -> dict[str, Any]:
-        from ..plot import response_curve_figure
-
-        x0 = _station(br, x)
-        return {} if x0 is None else {"response_curves": response_curve_figure(br, x0, **kw)}
-
-
-register_presenter(Branch, BranchPresenter())
 
 
 def echo(br: Branch, s: dict[str, Any]) -> list[str]:

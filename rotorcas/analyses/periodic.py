@@ -3,18 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
-
-import numpy as np
+from typing import Any
 
 from ..dynamics import NONLINEARITIES
 from ..periodic.steady import METHODS, PeriodicOrbit, periodic_orbit
-from ..post import harmonic_rows, stations
-from ..results import Presenter, register_presenter
 from ._base import SPEED, Analysis, Context, Options, option
 from ._common import harmonic_lines
 
-__all__ = ["ANALYSIS", "OrbitPresenter", "PeriodicOptions"]
+__all__ = ["ANALYSIS", "PeriodicOptions"]
 
 
 @dataclass(frozen=True)
@@ -45,70 +41,6 @@ def run(ctx: Context, opts: PeriodicOptions) -> PeriodicOrbit:
     return periodic_orbit(ctx.rotor, equilibrium=ctx.equilibrium(opts.speed), **opts.kwargs())
 
 
-def _stations(orb: PeriodicOrbit) -> list[float]:
-    return stations(orb.system.model) if orb.system.model is not None else []
-
-
-def _max_mu(orb: PeriodicOrbit) -> float | None:
-    mu = orb.floquet_multipliers
-    return float(np.abs(mu).max()) if mu.size else None
-
-
-class OrbitPresenter(Presenter):
-    """Harmonics and stability; one period at every station as the table."""
-
-    name = "periodic"
-    headline = ("harmonics_used",)
-    units: ClassVar[dict[str, str]] = {"speed": "rad/s", "period": "s"}
-
-    def summary(self, orb: PeriodicOrbit) -> dict[str, Any]:
-        return {"speed_rad_s": orb.speed, "method": orb.method,
-                "nonlinearity": orb.system.nonlinearity,
-                "harmonics_used": orb.harmonics_used, "stable": orb.stable,
-                "stability_loss": orb.stability_loss,
-                "max_floquet_multiplier_modulus": _max_mu(orb),
-                "harmonics": harmonic_rows(orb, _stations(orb))}
-
-    def table(self, orb: PeriodicOrbit, x: float | None = None) -> dict[str, np.ndarray]:
-        # every station (journals and disks), named as simulate.csv names them: the table
-        # used to hold only the first journal's orbit, as "y_m", "z_m", with no station
-        xs = _stations(orb) if x is None else [x]
-        out: dict[str, np.ndarray] = {}
-        for xi in xs:
-            o = orb.orbit(xi)
-            if not out:
-                out["t_s"] = orb.period * np.arange(o.shape[0]) / o.shape[0]
-            out[f"y_{xi:g}_m"] = o[:, 0]
-            out[f"z_{xi:g}_m"] = o[:, 1]
-        return out
-
-    def csv_name(self, result: Any) -> str:
-        return "periodic_orbit.csv"
-
-    def arrays(self, orb: PeriodicOrbit) -> dict[str, np.ndarray]:
-        return {"coefficients": orb.coefficients, "multipliers": orb.floquet_multipliers}
-
-    def figures(self, orb: PeriodicOrbit, x: float | None = None, transient: Any = None,
-                **kw: Any) -> dict[str, Any]:
-        """``transient``: a Simulation at the same speed, drawn over the orbit."""
-        from ..plot import orbit_figure, spectrum_figure
-
-        xs = _stations(orb)
-        if x is None and not xs:
-            return {}
-        x0 = xs[0] if x is None else x
-        curves = {"periodic orbit": orb.orbit(x0)}
-        if transient is not None and abs(transient.speed - orb.speed) < 1e-12:
-            curves["transient (last revolution)"] = transient.orbit(x0, revolutions=1)
-        return {
-            "orbit": orbit_figure(curves, f"orbit at x = {x0:g} m"),
-            "spectrum": spectrum_figure(orb.period * np.arange(256) / 256,
-                                        orb.orbit(x0, 256)[:, 0], orb.speed,
-                                        f"Y spectrum at x = {x0:g} m (periodic)"),
-        }
-
-
-register_presenter(PeriodicOrbit, OrbitPresenter())
 
 
 def echo(orb: PeriodicOrbit, s: dict[str, Any]) -> list[str]:

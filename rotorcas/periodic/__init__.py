@@ -11,6 +11,7 @@ of a finite element model do not pollute the multipliers).  ``rc.continuation`` 
 orbit over spin speed (:mod:`rotorcas.periodic.continuation`).
 """
 
+from . import presenters as _presenters  # noqa: F401 (registers the results' presenters)
 from .multipliers import FLOQUET, floquet_multipliers
 from .orbit import PeriodicOrbit, classify_multipliers
 from .scheme import CollocationScheme

@@ -244,7 +244,7 @@ def test_csv_fast_path_writes_the_same_text(tmp_path):
 
 def test_presenters_live_beside_their_results():
     """Each result class presents itself from its own module (the periodic orbit and the
-    branch, whose package does not register them yet, from their analyses), and the
+    branch from their package's presenters module, which the package imports), and the
     bottom module results.py imports no part of the package."""
     import ast
 
@@ -257,8 +257,8 @@ def test_presenters_live_beside_their_results():
         pres = cls.__dict__["_rotorcas_presenter"]
         assert type(pres).__module__ == cls.__module__, cls
     for cls in (rc.PeriodicOrbit, rc.Branch):
-        assert type(cls.__dict__["_rotorcas_presenter"]).__module__.startswith(
-            "rotorcas.analyses."), cls
+        assert type(cls.__dict__["_rotorcas_presenter"]).__module__ == \
+            "rotorcas.periodic.presenters", cls
     # these two define the Result contract themselves, no presenter needed
     for cls in (rc.UnbalanceResponse, rc.Identification):
         assert issubclass(cls, Result) and "_rotorcas_presenter" not in cls.__dict__
