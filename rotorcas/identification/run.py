@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 from typing import Any
 
@@ -60,8 +61,8 @@ def run_identify(problem: Any, data_path: str | Path, out_dir: str | Path | None
     if not isinstance(rotor, Rotor):
         raise ModelError(f"run_identify needs a Problem, a Rotor or a problem file, got "
                          f"{type(problem).__name__}")
-    allowed = {"unknowns", "couplings", "offsets", "stations", "bounds", "starts", "start", "seed",
-               "harmonics", "rank_tol", "approach", "max_iter", "ipopt", "misfit_p"}
+    # the options are identify()'s keyword arguments: its signature is their one declaration
+    allowed = set(list(inspect.signature(identify).parameters)[2:])
     unknown = sorted(set(options) - allowed)
     if unknown:
         raise ModelError(f"[identify] option(s) {', '.join(unknown)} not known; the options "

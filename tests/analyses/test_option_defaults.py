@@ -9,6 +9,7 @@ import inspect
 
 import pytest
 
+import rotorcas as rc
 from rotorcas.analyses import ANALYSES
 
 _EMPTY = inspect.Parameter.empty
@@ -53,3 +54,20 @@ def test_integrate_states_the_same_defaults_as_simulate_and_its_options():
     differ = {k: (of_simulate[k].default, v) for k, v in of_integrate.items()
               if of_simulate[k].default != v}
     assert not differ, f"simulate vs integrate defaults {differ}"
+
+
+def test_identify_options_are_its_keyword_arguments(tmp_path):
+    # run_identify's accepted options were a hand-written set beside the signature and the
+    # [identify] options; now the signature is the one declaration
+    from rotorcas.errors import ModelError
+    from rotorcas.identification.run import run_identify
+    from rotorcas.identification.solve import identify
+
+    keywords = set(list(inspect.signature(identify).parameters)[2:])
+    options = {f.name for f in dataclasses.fields(ANALYSES["identify"].options)}
+    # the table's own keys (where the data are, what to do without them) are not identify's
+    assert options - {"data", "skip_without_data"} <= keywords
+    with pytest.raises(ModelError, match="not known") as err:
+        run_identify(rc.Rotor(), tmp_path / "absent.csv", warp=1)
+    for name in keywords:
+        assert name in str(err.value)
