@@ -1,20 +1,27 @@
 """Problem-file kinds of values, and input dataclass fields that declare theirs.
 
 A field made by :func:`param` carries, once, what a problem file needs to know of it: its
-kind (``NUM``, ``INT``, ``STR``, ``LIST``, ...), its unit and a line of help.  The loader's
-schema (:func:`keys`), the writer (:func:`table`) and the documentation read them from the
-dataclass, so a new field of a bearing model is a new key of ``[[bearing]]`` with nothing
-else to edit.
+kind (``NUM``, ``INT``, ``STR``, ``LIST``, ...), its unit, a line of help and, where the
+builder checks one, its physical range.  The loader's schema (:func:`keys`), the writer
+(:func:`table`), the documentation (:func:`note`) and the builder's range check
+(:func:`within`) read them from the dataclass, so a new field of a component or a bearing
+model is a new key of its table with nothing else to edit.
 
 >>> from dataclasses import dataclass
 >>> @dataclass(frozen=True)
 ... class Pad:
-...     width: float = param(kind=NUM, unit="m", help="pad width")
+...     width: float = param(kind=NUM, range=(1e-4, 1.0, "m"), help="pad width")
 ...     pads: int = param(4, kind=INT, help="number of pads")
 >>> keys(Pad)
 {'width': ('number', True), 'pads': ('integer', False)}
 >>> table(Pad(0.05)), table(Pad(0.05, pads=5))
 ({'width': 0.05}, {'width': 0.05, 'pads': 5})
+>>> note(Pad, "width"), note(Pad, "pads")
+(('m', 'pad width; range [0.0001, 1] m'), ('', 'number of pads (default 4)'))
+>>> within(Pad, "width", 2.0, "pad width")
+Traceback (most recent call last):
+...
+rotorcas.errors.ModelError: pad width=2.0 m is outside the physical range [0.0001, 1] m
 """
 
 from __future__ import annotations
@@ -23,20 +30,36 @@ import dataclasses
 from numbers import Integral
 from typing import Any
 
-__all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "keys", "param",
-           "table"]
+from ._validate import bounded
+
+__all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "describe_range",
+           "keys", "note", "param", "records", "table", "within"]
 
 NUM, STR, LIST, TABLE, INT, PAIR = "number", "string", "list of numbers", "table", "integer", "pair"
 KINDS = (NUM, STR, LIST, TABLE, INT, PAIR)
 
 
-def param(default: Any = dataclasses.MISSING, *, kind: str, unit: str = "",
-          help: str = "") -> Any:
+def param(default: Any = dataclasses.MISSING, *, kind: str, unit: str = "", help: str = "",
+          range: tuple[float, float, str] | None = None, zero: bool = False,
+          signed: bool = False, record: type | None = None) -> Any:
     """A dataclass field with its problem-file ``kind`` (one of :data:`KINDS`), ``unit``
-    and ``help``; without ``default`` it is required."""
+    and ``help``; without ``default`` it is required.
+
+    ``range`` = (lo, hi, unit) is the physical range the builder checks the value (each
+    entry of a list or pair) against, ``lo <= |v| <= hi`` (:func:`within`); ``zero``: 0 is
+    accepted too, ``signed``: negative values too.  The unit defaults to the range's.  A
+    ``TABLE`` is a sub-table holding the declared fields of the dataclass ``record``.
+    """
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")  # a declaration bug
-    meta = {"kind": kind, "unit": unit, "help": help}
+    if range is not None:
+        if unit and unit != range[2]:
+            raise ValueError(f"unit {unit!r} differs from the range's {range[2]!r}")
+        unit = range[2]
+    if (kind == TABLE) != (record is not None):
+        raise ValueError("a TABLE field, and only one, names the record of its sub-table")
+    meta = {"kind": kind, "unit": unit, "help": help, "range": range, "zero": zero,
+            "signed": signed, "record": record}
     if default is dataclasses.MISSING:
         return dataclasses.field(metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
@@ -47,10 +70,53 @@ def declared(cls: Any) -> list[dataclasses.Field]:
     return [f for f in dataclasses.fields(cls) if "kind" in f.metadata]
 
 
+def _field(cls: Any, name: str) -> dataclasses.Field:
+    for f in declared(cls):
+        if f.name == name:
+            return f
+    raise KeyError(f"{getattr(cls, '__name__', cls)} declares no field {name!r}")  # a bug
+
+
 def keys(cls: Any) -> dict[str, tuple[str, bool]]:
     """``{name: (kind, required)}`` of the declared fields, in declaration order."""
     return {f.name: (f.metadata["kind"], f.default is dataclasses.MISSING)
             for f in declared(cls)}
+
+
+def records(cls: Any) -> dict[str, type]:
+    """``{name: record}`` of the declared ``TABLE`` fields: the dataclass of each sub-table."""
+    return {f.name: f.metadata["record"] for f in declared(cls) if f.metadata["kind"] == TABLE}
+
+
+def describe_range(meta: Any) -> str:
+    """The accepted range of a declared field's metadata, as the builder's message says it
+    (empty if it declares none)."""
+    if meta.get("range") is None:
+        return ""
+    lo, hi, unit = meta["range"]
+    text = f"[{lo:g}, {hi:g}]" + (f" {unit}" if unit else "")
+    if meta["signed"]:
+        text = f"|value| in {text}"
+    return "range " + text + (" (or 0)" if meta["zero"] else "")
+
+
+def note(cls: Any, name: str) -> tuple[str, str]:
+    """``(unit, help)`` of a declared field for the documentation: its help, its default
+    (unless None) and its range."""
+    f = _field(cls, name)
+    text = f.metadata["help"]
+    if f.default is not dataclasses.MISSING and f.default is not None:
+        text += f" (default {f.default!r})"
+    rng = describe_range(f.metadata)
+    return f.metadata["unit"], "; ".join(t for t in (text, rng) if t)
+
+
+def within(cls: Any, field: str, value: Any, name: str) -> float:
+    """Check ``value`` against the range declared on ``cls.field``; ``name`` is the
+    field as the message names it (see :func:`rotorcas._validate.bounded`)."""
+    meta = _field(cls, field).metadata
+    lo, hi, unit = meta["range"]
+    return bounded(name, value, lo, hi, unit, zero=meta["zero"], signed=meta["signed"])
 
 
 def _value(kind: str, v: Any) -> Any:
@@ -62,12 +128,17 @@ def _value(kind: str, v: Any) -> Any:
         return str(v)
     if kind == LIST:
         return [int(x) if isinstance(x, Integral) else float(x) for x in v]
+    if kind == PAIR:  # one number for both planes where they agree, as the builder takes it
+        return float(v[0]) if v[0] == v[1] else [float(v[0]), float(v[1])]
+    if kind == TABLE:
+        return table(v)
     raise TypeError(f"no problem-file form for kind {kind!r}")  # pragma: no cover
 
 
 def table(obj: Any) -> dict[str, Any]:
     """The declared fields of ``obj`` as problem-file values: the required ones, and the
-    others where they differ from their defaults (those a validation filled in included)."""
+    others where they differ from their defaults (those a validation filled in included);
+    a ``TABLE`` field as the table of its record."""
     out = {}
     for f in declared(obj):
         v = getattr(obj, f.name)

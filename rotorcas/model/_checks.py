@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _schema
 from .._validate import bounded, finite, fmt
 from ..errors import ModelError
 
@@ -68,8 +69,8 @@ def station(name: str, value: float) -> float:
 
 def material(name: str, value: Any) -> Any:
     """Check a material's magnitudes (its own class checks signs and Poisson's ratio)."""
-    within(f"{name} E", "E", value.E)
-    within(f"{name} rho", "rho", value.rho)
+    for key in ("E", "rho"):  # the ranges its fields declare
+        _schema.within(type(value), key, getattr(value, key), f"{name} {key}")
     return value
 
 

@@ -3,7 +3,10 @@ per kind, and :class:`ShaftLine`: what the assembly reads of a rotor.
 
 The builder (:mod:`rotorcas.model.rotor`) validates and records; the assembly
 (:mod:`rotorcas.model.assembly`) turns a record into matrices.  Both speak of these records,
-so that neither needs the other's module to name them.
+so that neither needs the other's module to name them.  Each field declares, once, its
+problem-file kind, unit, help and the physical range the builder checks
+(:func:`rotorcas._schema.param`): the component tables of a problem file, their writer and
+their documentation derive from them (:mod:`rotorcas.model.files`).
 """
 
 from __future__ import annotations
@@ -14,11 +17,15 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from .._schema import LIST, NUM, PAIR, STR, TABLE, param
+from ._checks import RANGES
 from .material import Material
 
 __all__ = [
+    "SUPPORTS",
     "BearingSpec",
     "CouplingSpec",
+    "DampingSpec",
     "DiskSpec",
     "MisalignmentSpec",
     "PointMassSpec",
@@ -30,14 +37,26 @@ __all__ = [
 ]
 
 
+def _at(help: str = "station along X") -> Any:
+    """The ``x`` of a component: a station, checked by the builder against the range."""
+    return param(kind=NUM, range=RANGES["station"], signed=True, help=help)
+
+
+_MATERIAL_HELP = ("its own material, {E, rho, nu, name} as in [material] (default: the "
+                  "rotor's)")
+
+
 @dataclass(frozen=True)
 class ShaftSpec:
     """A run of shaft elements between consecutive stations (m)."""
 
-    stations: tuple[float, ...]
-    diameter: float
-    inner_diameter: float = 0.0
-    material: Material | None = None
+    stations: tuple[float, ...] = param(
+        kind=LIST, range=RANGES["station"], signed=True,
+        help="stations along X, strictly increasing: one element between consecutive ones")
+    diameter: float = param(kind=NUM, range=RANGES["diameter"], help="outer diameter")
+    inner_diameter: float = param(0.0, kind=NUM, range=RANGES["diameter"], zero=True,
+                                  help="bore of a hollow shaft (0: solid), < diameter")
+    material: Material | None = param(None, kind=TABLE, record=Material, help=_MATERIAL_HELP)
 
 
 @dataclass(frozen=True)
@@ -51,13 +70,20 @@ class CouplingSpec:
     x + length; its first node is tied to the CRH right node by P^T D = b (b = offsets).
     """
 
-    x: float
-    k_shear: tuple[float, float]
-    k_rot: tuple[float, float]
-    length: float = 0.04
-    diameter: float = 0.06
-    inner_diameter: float = 0.0
-    material: Material | None = None
+    x: float = _at("station of the coupling's left end (where the driving shaft ends)")
+    k_shear: tuple[float, float] = param(
+        kind=PAIR, range=RANGES["k_shear"],
+        help="shear stiffness of the flexible part: one value for Y and Z, or [Y, Z]")
+    k_rot: tuple[float, float] = param(
+        kind=PAIR, range=RANGES["k_rot"],
+        help="rotational stiffness of the flexible part: one value, or [about Y, about Z]")
+    length: float = param(0.04, kind=NUM, range=RANGES["element"],
+                          help="CLH + CRH: the driven shaft starts at x + length")
+    diameter: float = param(0.06, kind=NUM, range=RANGES["diameter"],
+                            help="hub diameter of the two halves")
+    inner_diameter: float = param(0.0, kind=NUM, range=RANGES["diameter"], zero=True,
+                                  help="bore of the halves (0: solid), < diameter")
+    material: Material | None = param(None, kind=TABLE, record=Material, help=_MATERIAL_HELP)
 
     @property
     def x_end(self) -> float:
@@ -69,43 +95,56 @@ class CouplingSpec:
 class DiskSpec:
     """A rigid disk: mass (kg), polar and diametral inertia (kg m^2)."""
 
-    x: float
-    mass: float
-    Ip: float
-    Id: float
+    x: float = _at()
+    mass: float = param(kind=NUM, range=RANGES["mass"], zero=True, help="mass")
+    Ip: float = param(kind=NUM, range=RANGES["inertia"], zero=True,
+                      help="polar moment of inertia (about X)")
+    Id: float = param(kind=NUM, range=RANGES["inertia"], zero=True,
+                      help="diametral moment of inertia (about Y and Z)")
 
 
 @dataclass(frozen=True)
 class PointMassSpec:
     """A concentrated translational mass, kg."""
 
-    x: float
-    mass: float
+    x: float = _at()
+    mass: float = param(kind=NUM, range=RANGES["mass"],
+                        help="mass acting on the translations only")
+
+
+#: the kinds of rigid support
+SUPPORTS = ("clamped", "pinned")
 
 
 @dataclass(frozen=True)
 class SupportSpec:
     """A rigid support: ``clamped`` fixes translations and rotations, ``pinned`` translations."""
 
-    x: float
-    kind: str
+    x: float = _at()
+    kind: str = param(kind=STR, help="clamped (translations and rotations fixed: a motor's "
+                                     "deep-groove ball bearing) or pinned (translations fixed: "
+                                     "self-aligning)")
+
+
+def _coefficient(range: str, help: str) -> Any:
+    return param(0.0, kind=NUM, range=RANGES[range], zero=True, signed=True, help=help)
 
 
 @dataclass(frozen=True)
 class SpringSpec:
     """A linear spring-damper to ground: 8 translational coefficients, optional rotational."""
 
-    x: float
-    kyy: float = 0.0
-    kyz: float = 0.0
-    kzy: float = 0.0
-    kzz: float = 0.0
-    cyy: float = 0.0
-    cyz: float = 0.0
-    czy: float = 0.0
-    czz: float = 0.0
-    k_rot: float = 0.0
-    c_rot: float = 0.0
+    x: float = _at()
+    kyy: float = _coefficient("k", "stiffness: force along Y per displacement along Y")
+    kyz: float = _coefficient("k", "stiffness: force along Y per displacement along Z")
+    kzy: float = _coefficient("k", "stiffness: force along Z per displacement along Y")
+    kzz: float = _coefficient("k", "stiffness: force along Z per displacement along Z")
+    cyy: float = _coefficient("c", "damping: force along Y per velocity along Y")
+    cyz: float = _coefficient("c", "damping: force along Y per velocity along Z")
+    czy: float = _coefficient("c", "damping: force along Z per velocity along Y")
+    czz: float = _coefficient("c", "damping: force along Z per velocity along Z")
+    k_rot: float = _coefficient("k_rot", "rotational stiffness about Y and Z")
+    c_rot: float = _coefficient("c_rot", "rotational damping about Y and Z")
 
     @property
     def K(self) -> np.ndarray:
@@ -120,7 +159,8 @@ class SpringSpec:
 
 @dataclass(frozen=True)
 class BearingSpec:
-    """An oil-film bearing at station ``x``; ``model`` computes the film force."""
+    """An oil-film bearing at station ``x``; ``model`` computes the film force (its keys in a
+    problem file are the model's fields: :mod:`rotorcas.bearings.files`)."""
 
     x: float
     model: Any
@@ -130,9 +170,11 @@ class BearingSpec:
 class UnbalanceSpec:
     """Unbalance ``me`` (kg m) at angle ``phase`` (rad, from +Y towards +Z at t = 0)."""
 
-    x: float
-    me: float
-    phase: float = 0.0
+    x: float = _at()
+    me: float = param(kind=NUM, range=RANGES["me"], zero=True,
+                      help="unbalance: mass times eccentricity")
+    phase: float = param(0.0, kind=NUM, range=RANGES["phase"], zero=True, signed=True,
+                         help="angle of the unbalance at t = 0, from +Y towards +Z")
 
 
 @dataclass(frozen=True)
@@ -142,14 +184,30 @@ class MisalignmentSpec:
     ``parallel`` = (y, z) in m, ``angular`` = (rot_y, rot_z) in rad (eq. 1-2).
     """
 
-    x: float
-    parallel: tuple[float, float] = (0.0, 0.0)
-    angular: tuple[float, float] = (0.0, 0.0)
+    x: float = _at("station of the misaligned coupling (its x)")
+    parallel: tuple[float, float] = param(
+        (0.0, 0.0), kind=LIST, range=RANGES["parallel"], zero=True, signed=True,
+        help="[y, z]: parallel offsets of the coupling's right node from the driven shaft's "
+             "first node")
+    angular: tuple[float, float] = param(
+        (0.0, 0.0), kind=LIST, range=RANGES["angular"], zero=True, signed=True,
+        help="[rot_y, rot_z]: angular offsets, likewise")
 
     @property
     def offsets(self) -> np.ndarray:
         """The four offsets in DOF order (y, z, rot_y, rot_z)."""
         return np.array([*self.parallel, *self.angular], dtype=float)
+
+
+@dataclass(frozen=True)
+class DampingSpec:
+    """Rayleigh damping of the rotor structure, C = alpha M + beta K_structure (a rotor holds
+    it as its ``rayleigh`` pair)."""
+
+    alpha: float = param(0.0, kind=NUM, range=RANGES["alpha"], zero=True,
+                         help="mass-proportional coefficient")
+    beta: float = param(0.0, kind=NUM, range=RANGES["beta"], zero=True,
+                        help="stiffness-proportional coefficient (shaft and coupling elements)")
 
 
 class ShaftLine(Protocol):

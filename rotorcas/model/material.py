@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .._schema import NUM, STR, param
 from .._validate import fmt, positive
 from ..errors import ModelError
+from ._checks import RANGES
 
 __all__ = ["STEEL", "Material"]
 
@@ -32,10 +34,10 @@ class Material:
     81.154
     """
 
-    E: float
-    rho: float
-    nu: float = 0.3
-    name: str = ""
+    E: float = param(kind=NUM, range=RANGES["E"], help="Young's modulus")
+    rho: float = param(kind=NUM, range=RANGES["rho"], help="density")
+    nu: float = param(0.3, kind=NUM, help="Poisson's ratio, in (-1, 0.5)")
+    name: str = param("", kind=STR, help="a label for reports")
 
     def __post_init__(self) -> None:
         positive("Material.E", self.E)

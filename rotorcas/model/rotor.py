@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from .._schema import NUM, STR, param
+from .._schema import within as _check
 from .._validate import choice, fmt, nonnegative, positive, vector
 from ..errors import ModelError
 from ._checks import (
@@ -27,11 +29,12 @@ from ._checks import (
 )
 from ._checks import material as _material
 from ._checks import station as _station
-from ._checks import within as _range
 from .assembly import Model, assemble
 from .components import (
+    SUPPORTS,
     BearingSpec,
     CouplingSpec,
+    DampingSpec,
     DiskSpec,
     MisalignmentSpec,
     PointMassSpec,
@@ -57,9 +60,6 @@ __all__ = [
     "UnbalanceSpec",
 ]
 
-SUPPORTS = ("clamped", "pinned")
-
-
 def _pair(name: str, value: float | Sequence[float]) -> tuple[float, float]:
     arr = np.atleast_1d(np.asarray(value, dtype=float))
     if arr.size == 1:
@@ -67,8 +67,7 @@ def _pair(name: str, value: float | Sequence[float]) -> tuple[float, float]:
     vals = vector(name, arr, 2)
     key = name.split()[-1]
     for v in vals:
-        positive(name, v)
-        _range(name, key, v)
+        _check(CouplingSpec, key, positive(name, v), name)
     return float(vals[0]), float(vals[1])
 
 
@@ -102,8 +101,10 @@ class Rotor:
     """
 
     material: Material = STEEL
-    beam: str = "timoshenko"
-    gravity: float = 9.81
+    beam: str = param("timoshenko", kind=STR, help="beam theory of every shaft element: "
+                                                  + ", ".join(BEAMS))
+    gravity: float = param(9.81, kind=NUM, range=RANGES["gravity"], zero=True,
+                           help="gravitational acceleration along -Z (0: a vertical rotor)")
     shafts: tuple[ShaftSpec, ...] = ()
     couplings: tuple[CouplingSpec, ...] = ()
     disks: tuple[DiskSpec, ...] = ()
@@ -124,7 +125,7 @@ class Rotor:
             raise ModelError(f"Rotor.material must be a rotorcas Material, got {self.material!r}")
         _material("Rotor.material", self.material)
         choice("Rotor.beam", self.beam, BEAMS)
-        _range("Rotor.gravity", "gravity", self.gravity, zero=True)
+        _check(Rotor, "gravity", self.gravity, "Rotor.gravity")
 
     def __setattr__(self, name: str, value: Any) -> None:
         # Any change of a field invalidates the assembled model (the component records are
@@ -168,9 +169,10 @@ class Rotor:
             raise ModelError(f"shaft stations {fmt(st)}: an element is {short:g} m long; "
                              f"elements shorter than {RANGES['element'][0]:g} m are refused "
                              "(merge the nearly coincident stations)")
-        d = _range("shaft diameter", "diameter", positive("shaft diameter", diameter))
-        di = _range("shaft inner_diameter", "diameter",
-                    nonnegative("shaft inner_diameter", inner_diameter), zero=True)
+        d = _check(ShaftSpec, "diameter", positive("shaft diameter", diameter),
+                   "shaft diameter")
+        di = _check(ShaftSpec, "inner_diameter",
+                    nonnegative("shaft inner_diameter", inner_diameter), "shaft inner_diameter")
         if di >= d:
             raise ModelError(f"shaft inner_diameter={di!r} must be < diameter={d!r}")
         if material is not None:
@@ -216,10 +218,13 @@ class Rotor:
         x = _station("coupling x", x)
         ks = _pair("coupling k_shear", k_shear)
         kr = _pair("coupling k_rot", k_rot)
-        length = _range("coupling length", "element", positive("coupling length", length))
-        d = _range("coupling diameter", "diameter", positive("coupling diameter", diameter))
-        di = _range("coupling inner_diameter", "diameter",
-                    nonnegative("coupling inner_diameter", inner_diameter), zero=True)
+        length = _check(CouplingSpec, "length", positive("coupling length", length),
+                        "coupling length")
+        d = _check(CouplingSpec, "diameter", positive("coupling diameter", diameter),
+                   "coupling diameter")
+        di = _check(CouplingSpec, "inner_diameter",
+                    nonnegative("coupling inner_diameter", inner_diameter),
+                    "coupling inner_diameter")
         if di >= d:
             raise ModelError(f"coupling inner_diameter={di!r} must be < diameter={d!r}")
         if material is not None:
@@ -236,9 +241,9 @@ class Rotor:
         """Add a rigid disk: mass (kg), polar Ip and diametral Id inertia (kg m^2)."""
         spec = DiskSpec(
             _station("disk x", x),
-            _range("disk mass", "mass", nonnegative("disk mass", mass), zero=True),
-            _range("disk Ip", "inertia", nonnegative("disk Ip", Ip), zero=True),
-            _range("disk Id", "inertia", nonnegative("disk Id", Id), zero=True),
+            _check(DiskSpec, "mass", nonnegative("disk mass", mass), "disk mass"),
+            _check(DiskSpec, "Ip", nonnegative("disk Ip", Ip), "disk Ip"),
+            _check(DiskSpec, "Id", nonnegative("disk Id", Id), "disk Id"),
         )
         self._check_station(spec.x, "disk")
         once(spec.x, "disk", self.disks, "combine them into one disk (masses and "
@@ -248,7 +253,8 @@ class Rotor:
     def point_mass(self, x: float, mass: float) -> None:
         """Add a concentrated translational mass (kg)."""
         spec = PointMassSpec(_station("point_mass x", x),
-                             _range("point_mass mass", "mass", positive("point_mass mass", mass)))
+                             _check(PointMassSpec, "mass", positive("point_mass mass", mass),
+                                    "point_mass mass"))
         self._check_station(spec.x, "point_mass")
         once(spec.x, "point_mass", self.point_masses, "combine them into one (the "
              "masses add)")
@@ -282,8 +288,7 @@ class Rotor:
                     f"spring got an unknown coefficient {key!r}{suggest(key, allowed)}; "
                     f"accepted: {', '.join(allowed)}"
                 )
-            rng = "k_rot" if key == "k_rot" else "c_rot" if key == "c_rot" else key[0]
-            _range(f"spring {key}", rng, value, zero=True, signed=True)
+            _check(SpringSpec, key, value, f"spring {key}")
         spec = SpringSpec(_station("spring x", x),
                           **{k: float(v) for k, v in coefficients.items()})
         self._check_station(spec.x, "spring")
@@ -326,8 +331,8 @@ class Rotor:
         """Add an unbalance ``me`` (kg m) at angle ``phase`` (rad, from +Y towards +Z)."""
         spec = UnbalanceSpec(
             _station("unbalance x", x),
-            _range("unbalance me", "me", nonnegative("unbalance me", me), zero=True),
-            _range("unbalance phase", "phase", phase, zero=True, signed=True),
+            _check(UnbalanceSpec, "me", nonnegative("unbalance me", me), "unbalance me"),
+            _check(UnbalanceSpec, "phase", phase, "unbalance phase"),
         )
         # several unbalances may share a station (correction planes, a superposition
         # study): their forces add, in every analysis
@@ -350,9 +355,9 @@ class Rotor:
         par = tuple(map(float, vector("misalign parallel", parallel, 2)))
         ang = tuple(map(float, vector("misalign angular", angular, 2)))
         for v in par:
-            _range("misalign parallel", "parallel", v, zero=True, signed=True)
+            _check(MisalignmentSpec, "parallel", v, "misalign parallel")
         for v in ang:
-            _range("misalign angular", "angular", v, zero=True, signed=True)
+            _check(MisalignmentSpec, "angular", v, "misalign angular")
         if not any(abs(c.x - x) < 1e-9 for c in self.couplings):
             stations = ", ".join(f"{c.x:g}" for c in self.couplings)
             have = f"couplings start at: {stations} m" if stations else "the rotor has none yet"
@@ -368,8 +373,8 @@ class Rotor:
 
         K_structure holds the shaft and coupling elements (not supports or bearings).
         """
-        self.rayleigh = (_range("damping alpha", "alpha", alpha, zero=True),
-                         _range("damping beta", "beta", beta, zero=True))
+        self.rayleigh = (_check(DampingSpec, "alpha", alpha, "damping alpha"),
+                         _check(DampingSpec, "beta", beta, "damping beta"))
 
     # -- queries ------------------------------------------------------------------------------
     @property
