@@ -1,14 +1,16 @@
 """Writing problem files: a Rotor's own records -> TOML tables, comments kept (tomlkit).
 
 The tables come from the rotor as it is now (its component records, one table per builder
-call), so a rotor built in Python saves, and edits made after loading are kept.  When the
-problem was read from a file, the file's text is updated in place: tables whose records did
-not change keep their text and comments; changed ones are rewritten.
+call), so a rotor built in Python saves, and edits made after loading are kept.  Each
+record is written from the fields it declares, as the loader reads them
+(:mod:`rotorcas.model.files`, :mod:`rotorcas.bearings.files`): its required keys and those
+off their defaults.  When the problem was read from a file, the file's text is updated in
+place: tables whose records did not change keep their text and comments; changed ones are
+rewritten.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import sys
 from pathlib import Path
@@ -19,6 +21,7 @@ from tomlkit.items import AoT
 
 from .errors import ModelError
 from .model import Rotor
+from .model import files as rotor_files
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -27,18 +30,17 @@ else:  # pragma: no cover
 
 __all__ = ["KINDS", "rotor_records", "rotor_tables", "to_toml"]
 
-# problem-file array table -> Rotor record attribute
-KINDS = {"shaft": "shafts", "coupling": "couplings", "disk": "disks",
-         "point_mass": "point_masses", "support": "supports", "spring": "springs",
-         "bearing": "bearing_specs", "unbalance": "unbalances", "misalignment": "misalignments"}
-SINGLES = {"rotor": ("beam", "gravity"), "material": ("material",), "damping": ("rayleigh",)}
+#: problem-file array table -> the Rotor attribute holding its records
+KINDS = {**{name: c.attribute for name, c in rotor_files.COMPONENTS.items()},
+         "bearing": "bearing_specs"}
 
 
 def rotor_records(rotor: Rotor) -> dict[str, Any]:
-    """A snapshot of what the rotor holds, per problem-file table (to tell edits apart)."""
+    """A snapshot of what the rotor holds, per problem-file table (to tell edits apart): the
+    records of each array table, the table of each single one."""
     snap: dict[str, Any] = {k: tuple(getattr(rotor, a)) for k, a in KINDS.items()}
-    for k, attrs in SINGLES.items():
-        snap[k] = tuple(getattr(rotor, a) for a in attrs)
+    for k, single in rotor_files.SINGLES.items():
+        snap[k] = rotor_files.to_table(single.of(rotor))
     return snap
 
 
@@ -51,21 +53,6 @@ def _same(a: Any, b: Any) -> bool:
         return bool(a == b)
     except (ValueError, TypeError):  # records holding arrays (a fitted bearing)
         return False
-
-
-def _num(v: Any) -> Any:
-    return v if isinstance(v, bool | int | str) else float(v)
-
-
-def _material(m: Any) -> dict[str, Any]:
-    out: dict[str, Any] = {"E": float(m.E), "rho": float(m.rho), "nu": float(m.nu)}
-    if m.name:
-        out = {"name": str(m.name), **out}
-    return out
-
-
-def _pair(p: tuple[float, float]) -> Any:
-    return float(p[0]) if p[0] == p[1] else [float(p[0]), float(p[1])]
 
 
 def _bearing(spec: Any, index: int, dest: Path | None) -> dict[str, Any]:
@@ -93,28 +80,7 @@ def _bearing(spec: Any, index: int, dest: Path | None) -> dict[str, Any]:
 def _table(kind: str, rec: Any, index: int, dest: Path | None) -> dict[str, Any]:
     if kind == "bearing":
         return _bearing(rec, index, dest)
-    if kind == "shaft":
-        out: dict[str, Any] = {"stations": [float(s) for s in rec.stations],
-                               "diameter": float(rec.diameter)}
-        if rec.inner_diameter:
-            out["inner_diameter"] = float(rec.inner_diameter)
-    elif kind == "coupling":
-        out = {"x": float(rec.x), "k_shear": _pair(rec.k_shear), "k_rot": _pair(rec.k_rot),
-               "length": float(rec.length), "diameter": float(rec.diameter)}
-        if rec.inner_diameter:
-            out["inner_diameter"] = float(rec.inner_diameter)
-    elif kind == "misalignment":
-        return {"x": float(rec.x), "parallel": [float(v) for v in rec.parallel],
-                "angular": [float(v) for v in rec.angular]}
-    elif kind == "spring":
-        return {"x": float(rec.x), **{f.name: float(getattr(rec, f.name))
-                                      for f in dataclasses.fields(rec)
-                                      if f.name != "x" and getattr(rec, f.name) != 0.0}}
-    else:  # disk, point_mass, support, unbalance: their fields are the keys
-        return {f.name: _num(getattr(rec, f.name)) for f in dataclasses.fields(rec)}
-    if getattr(rec, "material", None) is not None:
-        out["material"] = _material(rec.material)
-    return out
+    return rotor_files.to_table(rec)
 
 
 def rotor_tables(rotor: Rotor, dest: Path | None = None, data: dict[str, Any] | None = None,
@@ -130,15 +96,12 @@ def rotor_tables(rotor: Rotor, dest: Path | None = None, data: dict[str, Any] | 
     old = snapshot or {}
     data = data or {}
     out: dict[str, Any] = {}
-    singles = {"rotor": {"beam": rotor.beam, "gravity": float(rotor.gravity)},
-               "material": _material(rotor.material),
-               "damping": {"alpha": float(rotor.rayleigh[0]), "beta": float(rotor.rayleigh[1])}}
-    for name, value in singles.items():
+    for name in rotor_files.SINGLES:
         if name in old and _same(old[name], now[name]):
             if name in data:
                 out[name] = data[name]
-        elif name != "damping" or any(rotor.rayleigh):
-            out[name] = value
+        elif now[name]:  # a table of defaults only says nothing
+            out[name] = now[name]
     for name in KINDS:
         items = data.get(name, [])
         before = old.get(name) or ()

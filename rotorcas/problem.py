@@ -47,12 +47,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ._schema import INT, LIST, NUM, PAIR, STR, TABLE
+from . import _schema
+from ._schema import INT, LIST, NUM, PAIR, STR, TABLE, param
 from ._validate import suggest
 from .bearings import files as bearing_files
 from .bearings import fit_load_deflection
 from .errors import ModelError
 from .model import Material, Rotor
+from .model import files as rotor_files
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -61,33 +63,32 @@ else:  # pragma: no cover
 
 __all__ = ["Problem", "load_problem", "save_problem", "table_order"]
 
-_MATERIAL = {"E": NUM, "rho": NUM, "nu": NUM, "name": STR}
-# key -> (kind, required)
-COMPONENTS: dict[str, dict[str, tuple[str, bool]]] = {
-    "shaft": {"stations": (LIST, True), "diameter": (NUM, True), "inner_diameter": (NUM, False),
-              "material": (TABLE, False)},
-    "coupling": {"x": (NUM, True), "k_shear": (PAIR, True), "k_rot": (PAIR, True),
-                 "length": (NUM, False), "diameter": (NUM, False),
-                 "inner_diameter": (NUM, False), "material": (TABLE, False)},
-    "disk": {"x": (NUM, True), "mass": (NUM, True), "Ip": (NUM, True), "Id": (NUM, True)},
-    "point_mass": {"x": (NUM, True), "mass": (NUM, True)},
-    "support": {"x": (NUM, True), "kind": (STR, True)},
-    "spring": {"x": (NUM, True), **{k: (NUM, False) for k in (
-        "kyy", "kyz", "kzy", "kzz", "cyy", "cyz", "czy", "czz", "k_rot", "c_rot")}},
-    "bearing": bearing_files.KEYS,
-    "unbalance": {"x": (NUM, True), "me": (NUM, True), "phase": (NUM, False)},
-    "misalignment": {"x": (NUM, True), "parallel": (LIST, False), "angular": (LIST, False)},
-}
-SINGLE: dict[str, dict[str, tuple[str, bool]]] = {
-    "problem": {"name": (STR, False), "description": (STR, False)},
-    "rotor": {"beam": (STR, False), "gravity": (NUM, False)},
-    "material": {k: (v, k != "name") for k, v in _MATERIAL.items()},
-    "damping": {"alpha": (NUM, False), "beta": (NUM, False)},
-}
-#: unit and help of the keys that declare them (documentation only)
-NOTES: dict[str, dict[str, tuple[str, str]]] = {"bearing": bearing_files.NOTES}
+
+
+@dataclass(frozen=True)
+class About:
+    """The ``[problem]`` table: what the file is (kept on save, read by no analysis)."""
+
+    name: str = param("", kind=STR, help="the problem's name in reports (default: the file's "
+                                         "stem)")
+    description: str = param("", kind=STR, help="free text")
+
+
 ROTOR_TABLES = ("problem", "rotor", "material", "shaft", "coupling", "disk", "point_mass",
                 "support", "spring", "bearing", "unbalance", "misalignment", "damping")
+#: ``{table: {key: (kind, required)}}`` of the rotor's array tables, from the fields of the
+#: records they build (rotorcas.model.files, rotorcas.bearings.files)
+COMPONENTS: dict[str, dict[str, tuple[str, bool]]] = {
+    name: bearing_files.KEYS if name == "bearing" else rotor_files.KEYS[name]
+    for name in ROTOR_TABLES if name == "bearing" or name in rotor_files.COMPONENTS}
+#: the same of the single tables
+SINGLE: dict[str, dict[str, tuple[str, bool]]] = {
+    "problem": _schema.keys(About), **{name: rotor_files.KEYS[name] for name in
+                                       rotor_files.SINGLES}}
+#: ``{table: {key: (unit, help)}}`` of the same keys (for the documentation)
+NOTES: dict[str, dict[str, tuple[str, str]]] = {
+    "problem": {key: _schema.note(About, key) for key in SINGLE["problem"]},
+    **rotor_files.NOTES, "bearing": bearing_files.NOTES}
 
 
 def _declared() -> dict[str, Any]:
@@ -193,7 +194,9 @@ def _label(name: str, index: int | None = None) -> str:
     return f"[[{name}]] #{index + 1}" if index is not None else f"[{name}]"
 
 
-def _check_value(where: _Where, table: str, key: str, kind: str, value: Any) -> Any:
+def _check_value(where: _Where, table: str, key: str, kind: str, value: Any,
+                 sub: dict[str, tuple[str, bool]] | None = None) -> Any:
+    """``value`` of ``kind`` checked; ``sub`` is the schema of a ``TABLE``'s keys."""
     def number(v: Any) -> float:
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise where.error(table, key, f"must be a number, got {v!r}")
@@ -224,13 +227,12 @@ def _check_value(where: _Where, table: str, key: str, kind: str, value: Any) -> 
     if kind == TABLE:
         if not isinstance(value, dict):
             raise where.error(table, key, f"must be a table, got {value!r}")
-        return _check_table(where, f"{table} {key}", value,
-                            {k: (v, k != "name") for k, v in _MATERIAL.items()})
+        return _check_table(where, f"{table} {key}", value, sub or {})
     raise AssertionError(kind)  # pragma: no cover - schema kinds are fixed
 
 
-def _check_table(where: _Where, table: str, values: Any,
-                 schema: dict[str, tuple[str, bool]]) -> dict[str, Any]:
+def _check_table(where: _Where, table: str, values: Any, schema: dict[str, tuple[str, bool]],
+                 subs: dict[str, type] | None = None) -> dict[str, Any]:
     if not isinstance(values, dict):
         raise where.error(table, None, f"must be a table, got {values!r}")
     out = {}
@@ -238,7 +240,8 @@ def _check_table(where: _Where, table: str, values: Any,
         if key not in schema:
             raise where.error(table, key, "is not a known key" + suggest(key, schema)
                               + f"; accepted: {', '.join(schema)}")
-        out[key] = _check_value(where, table, key, schema[key][0], value)
+        sub = _schema.keys(subs[key]) if subs and key in subs else None
+        out[key] = _check_value(where, table, key, schema[key][0], value, sub)
     for key, (_, required) in schema.items():
         if required and key not in values:
             raise where.error(table, key, "is missing (required)")
@@ -259,7 +262,8 @@ def validate(raw: dict[str, Any], file: str = "<problem>") -> dict[str, Any]:
             if not isinstance(value, list):
                 raise where.error(_label(name), None,
                                   f"must be an array of tables: write [[{name}]]")
-            data[name] = [_check_table(where, _label(name, i), item, COMPONENTS[name])
+            subs = rotor_files.SUBTABLES.get(name)
+            data[name] = [_check_table(where, _label(name, i), item, COMPONENTS[name], subs)
                           for i, item in enumerate(value)]
         elif name in declared:
             if not isinstance(value, dict):
@@ -271,10 +275,6 @@ def validate(raw: dict[str, Any], file: str = "<problem>") -> dict[str, Any]:
     if "shaft" not in data:
         raise ModelError(f"{file}: the problem has no [[shaft]] table")
     return data
-
-
-def _material(d: dict[str, Any]) -> Material:
-    return Material(E=d["E"], rho=d["rho"], nu=d.get("nu", 0.3), name=d.get("name", ""))
 
 
 def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None = None) -> Rotor:
@@ -292,24 +292,18 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
 
     opts = data.get("rotor", {})
     try:
-        material = _material(data["material"]) if "material" in data else Rotor().material
+        material = Material(**data["material"]) if "material" in data else Rotor().material
         check_material("material", material)
     except ModelError as exc:
         raise where.error(_label("material"), None, str(exc)) from None
     try:
-        rotor = Rotor(material=material, beam=opts.get("beam", "timoshenko"),
-                      gravity=opts.get("gravity", 9.81))
+        rotor = Rotor(material=material, **opts)
     except ModelError as exc:
         raise where.error(_label("rotor"), None, str(exc)) from None
     misaligned: list[float] = []
     for name in ROTOR_TABLES:
         for i, t in enumerate(data.get(name, []) if name in COMPONENTS else []):
             t = dict(t)
-            if "material" in t:
-                try:
-                    t["material"] = _material(t["material"])
-                except ModelError as exc:
-                    raise where.error(_label(name, i), "material", str(exc)) from None
             if name == "bearing":
                 x, fit = t.pop("x"), t.pop("fit", None)
                 for key, rng in (("length", "bearing length"), ("diameter", "bearing diameter"),
@@ -327,6 +321,10 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
                     raise where.error(_label(name, i), None, str(exc)) from None
                 call(_label(name, i), rotor.bearing, x, brg)
             else:
+                try:
+                    t = rotor_files.from_table(name, t)
+                except rotor_files.TableError as exc:
+                    raise where.error(_label(name, i), exc.key, exc.detail) from None
                 if name == "misalignment":
                     # the builder lets a second call replace the first; in a file two tables
                     # for one coupling are a mistake (which one was meant?)
@@ -335,8 +333,7 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
                             f"the coupling at x={t['x']:g} m is misaligned twice; give one "
                             "[[misalignment]] per coupling"))
                     misaligned.append(t["x"])
-                method = {"misalignment": "misalign"}.get(name, name)
-                call(_label(name, i), getattr(rotor, method), **t)
+                call(_label(name, i), getattr(rotor, rotor_files.COMPONENTS[name].method), **t)
     if "damping" in data:
         call(_label("damping"), rotor.damping, **data["damping"])
     try:
