@@ -54,7 +54,8 @@ class OutputScraper:
 def _rows(schema: dict[str, Any], notes: dict[str, Any] | None = None
           ) -> list[tuple[str, str, str]]:
     """(key, kind, use) per key; ``use`` says required or optional, then the key's unit and
-    help where its declaration gives them (``rotorcas.problem.NOTES``)."""
+    help (its default and accepted range included) from its declaration
+    (``rotorcas.problem.NOTES``: the component records' and film models' fields)."""
     rows = []
     for key, spec in schema.items():
         if isinstance(spec, tuple) and len(spec) == 2:
@@ -120,7 +121,7 @@ def write_problem_reference(path: Path) -> None:
         for name, schema in tables.items():
             head = fmt.format(name)
             out += [f"``{head}``", "", ".. list-table::", "   :header-rows: 1",
-                    "   :widths: 25 35 20", "", "   * - key", "     - kind", "     - use"]
+                    "   :widths: 20 15 65", "", "   * - key", "     - kind", "     - use"]
             notes = getattr(problem, "NOTES", {}).get(name)
             for key, kind, req in _rows(schema if isinstance(schema, dict) else {}, notes):
                 out += [f"   * - ``{key}``", f"     - {kind}", f"     - {req}"]

@@ -94,10 +94,13 @@ def describe_range(meta: Any) -> str:
     if meta.get("range") is None:
         return ""
     lo, hi, unit = meta["range"]
-    text = f"[{lo:g}, {hi:g}]" + (f" {unit}" if unit else "")
-    if meta["signed"]:
-        text = f"|value| in {text}"
-    return "range " + text + (" (or 0)" if meta["zero"] else "")
+    u = f" {unit}" if unit else ""
+    if meta["signed"] and lo == 0:
+        text = f"range [-{hi:g}, {hi:g}]{u}"
+    else:
+        text = f"{'magnitude' if meta['signed'] else 'range'} [{lo:g}, {hi:g}]{u}"
+        text += " of either sign" * meta["signed"] + " (or 0)" * meta["zero"]
+    return text
 
 
 def note(cls: Any, name: str) -> tuple[str, str]:
@@ -105,8 +108,8 @@ def note(cls: Any, name: str) -> tuple[str, str]:
     (unless None) and its range."""
     f = _field(cls, name)
     text = f.metadata["help"]
-    if f.default is not dataclasses.MISSING and f.default is not None:
-        text += f" (default {f.default!r})"
+    if f.default is not dataclasses.MISSING and f.default not in (None, ""):
+        text += f" (default {_value(f.metadata['kind'], f.default)!r})"  # as a file says it
     rng = describe_range(f.metadata)
     return f.metadata["unit"], "; ".join(t for t in (text, rng) if t)
 

@@ -121,6 +121,27 @@ def test_problem_file_reference_lists_every_table_and_key(tmp_path):
                 assert f"``{key}``" in block, (name, key)
 
 
+def test_problem_file_reference_gives_each_rotor_key_its_unit_and_help(tmp_path):
+    """The notes come from the declared fields (component records, film models) and the page
+    is valid reStructuredText (no stray |...| substitutions from a note's text)."""
+    from rotorcas import problem
+
+    out = tmp_path / "tables.rst"
+    _docs_hooks().write_problem_reference(out)
+    text = out.read_text()
+    for group, fmt in [("SINGLE", "[{}]"), ("COMPONENTS", "[[{}]]")]:
+        for name, keys in getattr(problem, group).items():
+            block = text.split(f"``{fmt.format(name)}``", 1)[1].split("\n\n``", 1)[0]
+            for key in keys:
+                unit, note = problem.NOTES[name][key]
+                row = block.split(f"* - ``{key}``", 1)[1].split("* - ", 1)[0]
+                assert note and note in row, (name, key)
+                assert not unit or f"; {unit}; " in row, (name, key)
+    assert "required; m; outer diameter; range [1e-06, 100] m" in text
+    docutils = pytest.importorskip("docutils.core")
+    docutils.publish_doctree(text, settings_overrides={"halt_level": 2, "report_level": 2})
+
+
 def test_gallery_examples_have_a_docstring():
     """sphinx-gallery runs every examples/*.py not starting with '_' and needs its docstring."""
     import ast

@@ -38,33 +38,32 @@ FILE_MODELS: dict[str, type] = {"short": ShortBearing, "finite": FiniteBearing}
 DEFAULT_MODEL = next(iter(FILE_MODELS))
 
 
-def _note(f: dataclasses.Field, users: str = "") -> tuple[str, str]:
-    """(unit, help) of a declared field, its default and the models that take it added."""
-    text = f.metadata["help"]
-    if f.default is not dataclasses.MISSING and f.default is not None:
-        text += f" (default {f.default!r})"
-    return f.metadata["unit"], text + (f"; model = {users}" if users else "")
+def _note(cls: type, key: str, users: str = "") -> tuple[str, str]:
+    """(unit, help) of a declared field, the models that take it added."""
+    unit, text = _schema.note(cls, key)
+    return unit, text + (f"; model = {users}" if users else "")
 
 
 def _keys() -> tuple[dict[str, tuple[str, bool]], dict[str, tuple[str, str]]]:
     models = {name: {f.name: f for f in _schema.declared(cls)}
               for name, cls in FILE_MODELS.items()}
+    default = FILE_MODELS[DEFAULT_MODEL]
     keys: dict[str, tuple[str, bool]] = {"x": (NUM, True)}
     notes = {"x": ("m", "station of the journal")}
     for key, f in models[DEFAULT_MODEL].items():  # the fields every model shares first
         if all(key in own for own in models.values()):
             keys[key] = (f.metadata["kind"], f.default is dataclasses.MISSING)
-            notes[key] = _note(f)
+            notes[key] = _note(default, key)
     keys["model"] = (STR, False)
     notes["model"] = ("", "the film: " + ", ".join(
         f"{n} ({c.__name__})" for n, c in FILE_MODELS.items()) + f"; {DEFAULT_MODEL} if not "
         "given")
-    for own in models.values():
+    for name, own in models.items():
         for key, f in own.items():
             if key not in keys:  # a model's own field: optional in the table
                 users = " or ".join(repr(n) for n, o in models.items() if key in o)
                 keys[key] = (f.metadata["kind"], False)
-                notes[key] = _note(f, users)
+                notes[key] = _note(FILE_MODELS[name], key, users)
     keys["fit"] = (STR, False)
     notes["fit"] = ("", "load-deflection table (CSV, relative to the file): the fitted F-hat "
                         "of eq. 12-13")

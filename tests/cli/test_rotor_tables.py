@@ -191,10 +191,17 @@ def test_every_key_has_its_unit_and_help():
             rng = f.metadata["range"]
             if rng is not None:  # a ranged field's unit is its range's
                 assert f.metadata["unit"] == rng[2] and rng in RANGES.values(), (name, f.name)
-                assert f"[{rng[0]:g}, {rng[1]:g}]" in NOTES[name][f.name][1]
+                assert _shown(rng) in NOTES[name][f.name][1], (name, f.name)
     assert NOTES["shaft"]["diameter"] == ("m", "outer diameter; range [1e-06, 100] m")
     assert NOTES["spring"]["cyz"][0] == "N s/m" and NOTES["coupling"]["k_rot"][0] == "N m/rad"
     assert NOTES["unbalance"]["me"][0] == "kg m" and NOTES["damping"]["alpha"][0] == "1/s"
+
+
+def _shown(rng: tuple[float, float, str]) -> str:
+    """What the builder's messages and the notes both say of a range (from 0, a signed one
+    reads [-hi, hi] in the notes)."""
+    lo, hi, unit = rng
+    return f"[{lo:g}, {hi:g}] {unit}" if lo > 0 else f", {hi:g}] {unit}"
 
 
 def _ranged() -> list[tuple[str, str, tuple[float, float, str]]]:
@@ -213,8 +220,8 @@ def test_the_declared_range_is_what_the_builder_refuses(tmp_path, name, key, rng
     label = f"[[{name}]]" if name in COMPONENTS else f"[{name}]"
     block = FULL.split(label + "\n", 1)[1].split("\n\n", 1)[0]
     line = next(x for x in block.splitlines() if x.startswith(f"{key} ="))
-    lo, hi, unit = rng
-    shown = f"[-{hi:g}, {hi:g}] {unit}" if rng == RANGES["station"] else f"[{lo:g}, {hi:g}] {unit}"
+    lo, hi, _ = rng
+    shown = _shown(rng)
     bad = [10.0 * hi] + ([0.1 * lo] if lo > 0 else [])
     for value in bad:
         kind = COMPONENTS.get(name, SINGLE.get(name))[key][0]
