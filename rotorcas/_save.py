@@ -19,6 +19,7 @@ from typing import Any
 import tomlkit
 from tomlkit.items import AoT
 
+from . import _schema
 from .errors import ModelError
 from .model import Rotor
 from .model import files as rotor_files
@@ -96,12 +97,14 @@ def rotor_tables(rotor: Rotor, dest: Path | None = None, data: dict[str, Any] | 
     old = snapshot or {}
     data = data or {}
     out: dict[str, Any] = {}
-    for name in rotor_files.SINGLES:
+    for name, single in rotor_files.SINGLES.items():
         if name in old and _same(old[name], now[name]):
             if name in data:
                 out[name] = data[name]
-        elif now[name]:  # a table of defaults only says nothing
-            out[name] = now[name]
+        else:
+            table = _as_written(now[name], data.get(name), single.of(rotor))
+            if table:  # a table of defaults only says nothing
+                out[name] = table
     for name in KINDS:
         items = data.get(name, [])
         before = old.get(name) or ()
@@ -114,9 +117,31 @@ def rotor_tables(rotor: Rotor, dest: Path | None = None, data: dict[str, Any] | 
                     t["fit"] = _relocate(src / t["fit"], dest.parent)
                 tables.append(t)
             else:
-                tables.append(_table(name, rec, i, dest))
+                table = _table(name, rec, i, dest)
+                if usable and i < len(items) and name != "bearing":
+                    table = _as_written(table, items[i], rec)
+                tables.append(table)
         if tables:
             out[name] = tables
+    return out
+
+
+def _as_written(table: dict[str, Any], old: dict[str, Any] | None, record: Any
+                ) -> dict[str, Any]:
+    """``table``, with each key of the file's version of it (``old``) whose value the record
+    still holds kept as the file wrote it: an edit of one key leaves the others' spelling
+    (``k_rot = [2e5, 2e5]``) and those given at their defaults (``beam = "timoshenko"``)."""
+    out = dict(table)
+    fields = {f.name: f for f in _schema.declared(record)}
+    for key, value in (old or {}).items():
+        if key not in fields:
+            continue
+        try:
+            same = _same(_schema.held(fields[key], value), getattr(record, key))
+        except (TypeError, ValueError):  # not a value of this field any more
+            same = False
+        if same:
+            out[key] = value
     return out
 
 

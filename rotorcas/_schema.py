@@ -33,7 +33,7 @@ from typing import Any
 from ._validate import bounded
 
 __all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "describe_range",
-           "keys", "note", "param", "records", "table", "within"]
+           "held", "keys", "note", "param", "records", "table", "within"]
 
 NUM, STR, LIST, TABLE, INT, PAIR = "number", "string", "list of numbers", "table", "integer", "pair"
 KINDS = (NUM, STR, LIST, TABLE, INT, PAIR)
@@ -136,6 +136,21 @@ def _value(kind: str, v: Any) -> Any:
     if kind == TABLE:
         return table(v)
     raise TypeError(f"no problem-file form for kind {kind!r}")  # pragma: no cover
+
+
+def held(f: dataclasses.Field, v: Any) -> Any:
+    """The value a record holds for the problem-file value ``v`` of its declared field ``f``
+    (as the builder makes it: a pair for one number, tuples for lists, a record for a
+    sub-table); raises TypeError or ValueError for a value it cannot be."""
+    kind = f.metadata["kind"]
+    if kind == PAIR:
+        return (float(v), float(v)) if not isinstance(v, list | tuple) else \
+            tuple(float(x) for x in v)
+    if kind == LIST:
+        return tuple(float(x) for x in v)
+    if kind == TABLE:
+        return f.metadata["record"](**v)
+    return _value(kind, v)
 
 
 def table(obj: Any) -> dict[str, Any]:

@@ -277,3 +277,26 @@ def test_every_shipped_problem_round_trips_through_the_writer(tmp_path, path):
     identical(prob.rotor, moved.rotor)
     assert moved.analyses == prob.analyses
     assert text.startswith(path.read_text().split("\n[", 1)[0])
+
+
+def test_an_edited_table_keeps_the_keys_its_file_gave_at_their_defaults(tmp_path):
+    """Only what changed is rewritten: `beam = "timoshenko"` and a coupling's `length =
+    0.04` (both the defaults) stay when gravity and the coupling's stiffness are edited."""
+    prob = rc.load_problem(PROBLEMS / "misaligned_line.toml")
+    assert prob.data["rotor"] == {"beam": "timoshenko"}
+    assert prob.data["coupling"][0]["length"] == 0.04  # CouplingSpec's default
+    prob.rotor.gravity = 9.80665
+    first = prob.rotor.couplings[0]
+    prob.rotor.couplings = (dataclasses.replace(first, k_shear=(4e8, 4e8)),
+                            *prob.rotor.couplings[1:])
+    again = rc.load_problem(rc.save_problem(prob, tmp_path / "edited.toml"))
+    identical(prob.rotor, again.rotor)
+    assert again.data["rotor"] == {"beam": "timoshenko", "gravity": 9.80665}
+    assert again.data["coupling"][0] == {**prob.data["coupling"][0], "k_shear": 4e8}
+    # a key edited to its default goes (the file said otherwise)
+    prob.rotor.couplings = (dataclasses.replace(first, diameter=0.06),
+                            *prob.rotor.couplings[1:])
+    again = rc.load_problem(rc.save_problem(prob, tmp_path / "edited2.toml"))
+    assert "diameter" not in again.data["coupling"][0]
+    assert again.rotor.couplings[0].diameter == 0.06
+    identical(prob.rotor, again.rotor)
