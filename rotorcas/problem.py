@@ -91,11 +91,17 @@ NOTES: dict[str, dict[str, tuple[str, str]]] = {
     **rotor_files.NOTES, "bearing": bearing_files.NOTES}
 
 
-def _declared() -> dict[str, Any]:
-    # imported here: the analyses import the solvers, which sit below this module
-    from .analyses import ANALYSES
+#: the analyses a problem file may ask for (name -> declaration), in run order: filled by
+#: :mod:`rotorcas.analyses` when it is imported, which the package does, so that this
+#: module needs nothing from the layer above it
+DECLARED: dict[str, Any] = {}
 
-    return ANALYSES
+
+def _declared() -> dict[str, Any]:
+    if not DECLARED:  # cannot happen once the package is imported: say what is wrong
+        raise RuntimeError("no analyses are declared: rotorcas.analyses was not imported "
+                           "(import rotorcas, which imports it)")
+    return DECLARED
 
 
 def table_order() -> list[str]:

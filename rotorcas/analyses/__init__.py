@@ -15,14 +15,13 @@ Each holds
 The result presents itself (summary, table, arrays, figures, ``save``): a
 :class:`rotorcas.results.Presenter` registered beside the result class, in its own module
 (:class:`rotorcas.equilibrium.solution.StaticPresenter`, ...), or methods the class defines
-itself (:class:`rotorcas.UnbalanceResponse`, :class:`rotorcas.Identification`).  The
-periodic orbit's and the branch's presenters are still declared here (:mod:`.periodic`,
-:mod:`.continuation`); :mod:`rotorcas` imports this package, so they are registered
-whenever rotorcas is imported.
+itself (:class:`rotorcas.UnbalanceResponse`, :class:`rotorcas.Identification`).
+:mod:`rotorcas` imports this package, so the declarations are there whenever rotorcas is
+imported.
 
 The runner (:func:`rotorcas.runner.run_problem`) is a loop over :data:`ANALYSES` in this
 order; the CLI builds its subcommands from them; :mod:`rotorcas.problem` validates the tables
-with them.
+with them (:data:`ANALYSES` is its ``DECLARED``, filled here).
 
 Adding an analysis (e.g. ``[response]`` for ``rc.unbalance_response``)
 --------------------------------------------------------------------------
@@ -78,6 +77,7 @@ from __future__ import annotations
 
 import importlib
 
+from ..problem import DECLARED
 from ._base import Analysis, Context, OptionError, Options, option
 
 __all__ = ["ANALYSES", "MODULES", "Analysis", "Context", "OptionError", "Options", "get",
@@ -87,7 +87,9 @@ __all__ = ["ANALYSES", "MODULES", "Analysis", "Context", "OptionError", "Options
 MODULES = ("static", "modal", "campbell", "response", "simulate", "periodic", "continuation",
            "sweep", "identify")
 
-ANALYSES: dict[str, Analysis] = {}
+#: the declarations by name, in run order: the very dict :mod:`rotorcas.problem` reads to
+#: validate a problem file's tables (so that it imports nothing from this layer above it)
+ANALYSES: dict[str, Analysis] = DECLARED
 for _name in MODULES:
     _decl = importlib.import_module(f"{__name__}.{_name}").ANALYSIS
     ANALYSES[_decl.name] = _decl
