@@ -26,7 +26,7 @@ from scipy.sparse.linalg import LinearOperator, gmres
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError
 from .banded_intervals import BandedIntervals
-from .bore import journal_limit
+from .bore import Limit, journal_limit
 from .first_order import FirstOrder
 from .scheme import (
     POINTS,
@@ -131,29 +131,58 @@ def roundoff_floor(ops: ForcedIntervals, G: np.ndarray, F: np.ndarray, other: fl
     return float(64 * np.finfo(float).eps * (g * f + other))
 
 
+def _bore_step(limit: Limit | None, Y: np.ndarray, dY: np.ndarray, nb2: int) -> float:
+    """The fraction of the stage step Y + dY that keeps every journal inside its bore (the
+    film force is undefined beyond it): 1 without a bore."""
+    if limit is None:
+        return 1.0
+    return limit.step(Y[..., :nb2].reshape(-1, nb2).T, dY[..., :nb2].reshape(-1, nb2).T)
+
+
+def _interval_residual(ops: ForcedIntervals, lin: np.ndarray, Y: np.ndarray, F: np.ndarray,
+                       tol: float) -> tuple[np.ndarray, bool]:
+    """R_Y = Y - lin - CQ F of every interval (``lin``: CP x_k plus the stage forcing) and
+    whether it is within ``tol`` of Y's size or its round-off floor."""
+    Fr = F.reshape(ops.N, -1)
+    R = Y.reshape(ops.N, -1) - lin - Fr @ ops.CQ.T
+    floor = roundoff_floor(ops, ops.CQ, Fr, np.abs(lin).max())
+    ok = bool(np.all(np.isfinite(R))
+              and np.abs(R).max() <= max(tol * max(np.abs(Y).max(), 1e-300), floor))
+    return R, ok
+
+
+def _continuity(ops: ForcedIntervals, x: np.ndarray, end: np.ndarray, F: np.ndarray,
+                tol: float) -> tuple[np.ndarray, bool]:
+    """R_x = Phi(x_k, F_k) - x_{k+1} of every interval (``end``: Phi_x x_k) and whether it
+    is within ``tol`` of x's size or its round-off floor."""
+    Fr = F.reshape(ops.N, -1)
+    x_next = end + Fr @ ops.Phi_F.T + ops.end_forcing()
+    r = x_next - np.roll(x, -1, axis=0)
+    floor = roundoff_floor(ops, ops.Phi_F, Fr, np.abs(x_next).max())
+    ok = bool(np.all(np.isfinite(r))
+              and np.abs(r).max() <= max(tol * max(np.abs(x).max(), 1e-300), floor))
+    return r, ok
+
+
 def _interval_newton(ops: ForcedIntervals, lin: np.ndarray, Y: np.ndarray, tol: float,
                      max_iter: int = 30) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Solve the condensed interval equations for Y given their linear part ``lin``
     (N, d 2 nb2): CP x_k plus the stage forcing of every interval."""
-    N, d, nb2 = ops.N, ops.d, ops.nb2
+    d, nb2 = ops.d, ops.nb2
     if nb2 == 0:  # a linear rotor: nothing to solve inside the intervals
         return (Y, *ops.forces(Y))
     limit = journal_limit(ops.system)
     for _ in range(max_iter):
         F, Jf = ops.forces(Y)
-        R = Y.reshape(N, -1) - lin - F.reshape(N, -1) @ ops.CQ.T
-        scale = max(np.abs(Y).max(), 1e-300)
+        R, ok = _interval_residual(ops, lin, Y, F, tol)
         if not np.all(np.isfinite(R)):
             break
-        floor = roundoff_floor(ops, ops.CQ, F, np.abs(lin).max())
-        if np.abs(R).max() <= max(tol * scale, floor):
+        if ok:
             return Y, F, Jf
-        blk = stage_blocks(Jf)
-        A = np.eye(d * 2 * nb2)[None] - ops.CQ[None] @ blk
+        scale = max(np.abs(Y).max(), 1e-300)
+        A = np.eye(d * 2 * nb2)[None] - ops.CQ[None] @ stage_blocks(Jf)
         dY = np.linalg.solve(A, R[..., None])[..., 0].reshape(Y.shape)
-        if limit is not None:  # no step out of the bore (the film force is undefined there)
-            u, du = Y[..., :nb2].reshape(-1, nb2).T, dY[..., :nb2].reshape(-1, nb2).T
-            dY = limit.step(u, -du) * dY
+        dY = _bore_step(limit, Y, -dY, nb2) * dY
         Y = Y - dY
         # R is the small difference of large terms (the linear part and the condensed film
         # forces cancel), so its round-off floor can lie above tol; the Newton correction
@@ -231,26 +260,14 @@ def solve_collocation(
 JOINT_ITERATIONS = 6
 
 
-def _residuals(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, F: np.ndarray, tol: float
-               ) -> tuple[np.ndarray, np.ndarray, bool]:
-    """(R_Y, R_x, converged) of the collocation equations at (x, Y) with the film forces F
-    (N, d, nb2) there: the interval equations R_Y = Y - CP x - forcing - CQ F and the
-    continuity R_x = Phi(x_k, F_k) - x_{k+1}, each against the tolerance (a hundredth of
-    it for R_Y, which the continuity equations amplify) or its round-off floor."""
-    N = ops.N
-    lin, end = ops.linear(x)
-    lin = lin + ops.stage_forcing()
-    Fr = F.reshape(N, -1)
-    RY = Y.reshape(N, -1) - lin - Fr @ ops.CQ.T
-    x_next = end + Fr @ ops.Phi_F.T + ops.end_forcing()
-    Rx = x_next - np.roll(x, -1, axis=0)
-    scale_x, scale_y = max(np.abs(x).max(), 1e-300), max(np.abs(Y).max(), 1e-300)
-    ok = bool(np.all(np.isfinite(RY)) and np.all(np.isfinite(Rx))
-              and np.abs(RY).max() <= max(1e-2 * tol * scale_y,
-                                          roundoff_floor(ops, ops.CQ, Fr, np.abs(lin).max()))
-              and np.abs(Rx).max() <= max(tol * scale_x, roundoff_floor(
-                  ops, ops.Phi_F, Fr, np.abs(x_next).max())))
-    return RY, Rx, ok
+def _joint_residuals(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, lin: np.ndarray,
+                     end: np.ndarray, F: np.ndarray, tol: float
+                     ) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(R_Y, R_x, converged) of the collocation equations at (x, Y) with the forces F: R_Y
+    to a hundredth of the tolerance, which the continuity equations amplify."""
+    RY, ok_y = _interval_residual(ops, lin, Y, F, 1e-2 * tol)
+    Rx, ok_x = _continuity(ops, x, end, F, tol)
+    return RY, Rx, ok_y and ok_x
 
 
 def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
@@ -264,14 +281,17 @@ def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
     the nested scheme)."""
     nb2 = ops.nb2
     limit = journal_limit(ops.system)
+    forcing = ops.stage_forcing()
     last = np.inf
     for it in range(1, JOINT_ITERATIONS + 1):
+        lin, end = ops.linear(x)
+        lin = lin + forcing
         # after a step the iterate is checked with the forces alone (a third of the work of
         # forces and Jacobians), which is all a converged one needs
-        if it > 1 and _residuals(ops, x, Y, ops.forces_only(Y), tol)[2]:
+        if it > 1 and _joint_residuals(ops, x, Y, lin, end, ops.forces_only(Y), tol)[2]:
             return x, Y, it
         F, Jf = ops.forces(Y)
-        RY, Rx, ok = _residuals(ops, x, Y, F, tol)
+        RY, Rx, ok = _joint_residuals(ops, x, Y, lin, end, F, tol)
         if ok:
             return x, Y, it
         size = max(np.abs(RY).max() / max(np.abs(Y).max(), 1e-300),
@@ -285,10 +305,7 @@ def _joint_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray, tol: float
         v = ops.linear(dx)[0] - RY
         dY = (v + np.einsum("yf,kf->ky", ops.CQ, np.einsum("kfy,ky->kf", W, v))
               ).reshape(Y.shape)
-        alpha = 1.0
-        if limit is not None:  # no step out of the bore (the film force is undefined there)
-            u, du = Y[..., :nb2].reshape(-1, nb2).T, dY[..., :nb2].reshape(-1, nb2).T
-            alpha = limit.step(u, du)
+        alpha = _bore_step(limit, Y, dY, nb2)
         x, Y = x + alpha * dx, Y + alpha * dY
     return None
 
@@ -297,22 +314,16 @@ def _nested_newton(ops: ForcedIntervals, x: np.ndarray, Y: np.ndarray | None, to
                    max_iter: int) -> tuple[np.ndarray, np.ndarray, int]:
     """Newton on the boundary states with the interval equations solved to convergence at
     every step (robust from a poor start, such as the linear response)."""
-    N, d, nb2 = ops.N, ops.d, ops.nb2
-    forcing, gk = ops.stage_forcing(), ops.end_forcing()
-    lin, end = ops.linear(x)
-    if Y is None:
-        Y = (lin + forcing).reshape(N, d, 2 * nb2)
-    scale = max(np.abs(x).max(), 1e-300)
+    forcing = ops.stage_forcing()
     for it in range(1, max_iter + 1):
-        Y, F, Jf = _interval_newton(ops, lin + forcing, Y, 1e-3 * tol)
-        x_next = end + F.reshape(N, -1) @ ops.Phi_F.T + gk
-        r = x_next - np.roll(x, -1, axis=0)  # r_k = Phi_k(x_k) - x_{k+1}
-        floor = roundoff_floor(ops, ops.Phi_F, F.reshape(N, -1), np.abs(x_next).max())
-        if np.abs(r).max() <= max(tol * scale, floor):
-            return x, Y, it
-        x = x + _cyclic_step(ops, Jf, r, tol * scale)
         lin, end = ops.linear(x)
-        scale = max(np.abs(x).max(), 1e-300)
+        if Y is None:
+            Y = (lin + forcing).reshape(ops.N, ops.d, 2 * ops.nb2)
+        Y, F, Jf = _interval_newton(ops, lin + forcing, Y, 1e-3 * tol)
+        r, ok = _continuity(ops, x, end, F, tol)  # r_k = Phi_k(x_k) - x_{k+1}
+        if ok:
+            return x, Y, it
+        x = x + _cyclic_step(ops, Jf, r, tol * max(np.abs(x).max(), 1e-300))
     raise ConvergenceError(f"periodic collocation did not converge in {max_iter} iterations",
                            solver="newton", status="max_iter")
 
