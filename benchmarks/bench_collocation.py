@@ -19,19 +19,12 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_robustness import first_critical  # the same grid as the robustness bench
 from threadpoolctl import threadpool_limits
 
 import rotorcas as rc
 
 PROBLEM = Path(__file__).resolve().parents[1] / "problems" / "industrial_train.toml"
-
-
-def first_critical(rotor: rc.Rotor) -> float:
-    """The first peak of the linear unbalance response (as bench_robustness.py takes it)."""
-    resp = rc.unbalance_response(rotor, np.geomspace(30.0, 3000.0, 60))
-    strong = [c for c in resp.critical_speeds if c.af is not None and c.af >= 2.5]
-    peaks = sorted(strong or resp.critical_speeds, key=lambda c: c.speed)
-    return float(peaks[0].speed)
 
 
 def orbit_error(orb: rc.PeriodicOrbit, ref: rc.PeriodicOrbit) -> float:
@@ -56,7 +49,7 @@ def main() -> None:
     ap.add_argument("--speeds", type=int, default=10)
     args = ap.parse_args()
     rotor = rc.load_problem(PROBLEM).rotor
-    grid = first_critical(rotor) * np.linspace(0.2, 2.5, args.speeds)
+    grid = first_critical(rotor)[0] * np.linspace(0.2, 2.5, args.speeds)
     # compile the film kernels of both meshes once (a per-process cost, not a per-speed one)
     for method in ("fourier", "collocation"):
         rc.periodic_orbit(rotor, speed=float(grid[0]), method=method)
