@@ -14,7 +14,7 @@ from ..dynamics.journal import JournalParameters
 from ..dynamics.system import DynamicSystem
 from ..equilibrium.common import step_to_boundary
 
-__all__ = ["WALL", "Limit", "bearing_name", "harmonic_amplitudes", "harmonic_tail",
+__all__ = ["WALL", "Limit", "bearing_name", "grown", "harmonic_amplitudes", "harmonic_tail",
            "journal_limit"]
 
 #: a journal this close to its wall (eccentricity ratio) has reached it: the film's force
@@ -66,6 +66,17 @@ def bearing_name(system: DynamicSystem, j: int) -> str:
     if system.model is not None and j < len(system.model.bearings):
         return f"the bearing at x={system.model.bearings[j].x:g} m"
     return f"film {j + 1}"
+
+
+def grown(H: int, H_max: int) -> int:
+    """The next harmonic count of the automatic growth (by half, 8 -> 12 -> 18 -> 27 ...),
+    at most ``H_max``: the Fourier solve, the continuation and the collocation's Floquet
+    samples all use these counts, so their compiled kernels are shared.
+
+    >>> [grown(H, 30) for H in (8, 12, 18, 27)]
+    [12, 18, 27, 30]
+    """
+    return min(H_max, (3 * H + 1) // 2)
 
 
 def harmonic_amplitudes(U: np.ndarray) -> np.ndarray:

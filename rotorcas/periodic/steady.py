@@ -16,7 +16,7 @@ from .._validate import choice, finite, fmt, positive
 from ..dynamics.system import DynamicSystem, dynamic_system
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
-from .bore import harmonic_amplitudes, harmonic_tail
+from .bore import grown, harmonic_amplitudes, harmonic_tail
 from .collocation import CollocationScheme, solve_collocation
 from .first_order import journal_jacobians
 from .fourier import FourierOperators, solve_fourier
@@ -232,7 +232,7 @@ def _fourier(system: DynamicSystem, k: int, harmonics: int | None, harmonic_tol:
         tail = harmonic_tail(harmonic_amplitudes(U))
         if Q is not None and (harmonics is not None or tail <= harmonic_tol or H >= H_max):
             break
-        H_next = min(H_max, (3 * H + 1) // 2)
+        H_next = grown(H, H_max)
         U0 = _resample(coef, ops.w0, 2 * H_next + 1)
         H = H_next
     if harmonics is None and tail > max(harmonic_tol, CAPPED_TAIL):
@@ -295,7 +295,7 @@ def _orbit_jacobians(system: DynamicSystem, k: int, coef: np.ndarray) -> np.ndar
     the film evaluations of the Floquet scheme's 96 points.  None beyond the cap."""
     H, H_max = max(8, 2 * k), max_harmonics(system.E.shape[0], k)
     while H < 2 * (coef.shape[1] - 1) and H < H_max:
-        H = min(H_max, (3 * H + 1) // 2)
+        H = grown(H, H_max)
     if H < 2 * (coef.shape[1] - 1) or not system.E.size:
         return None
     N, w0 = 2 * H + 1, system.speed / k

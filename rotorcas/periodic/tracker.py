@@ -13,7 +13,7 @@ import numpy as np
 
 from ..dynamics.system import DynamicSystem
 from ..errors import ConvergenceError, ModelError
-from .bore import harmonic_amplitudes, harmonic_tail, journal_limit
+from .bore import grown, harmonic_amplitudes, harmonic_tail, journal_limit
 from .fourier import FourierOperators
 from .orbit import STABILITY_TOL, fourier_series
 
@@ -237,7 +237,7 @@ def new_harmonics(tr: Tracker, U: np.ndarray, w: float, t: np.ndarray, H_max: in
         counts = []
         H = tr.H
         while H < H_max:
-            H = min(H_max, (3 * H + 1) // 2)
+            H = grown(H, H_max)
             counts.append(H)
     else:
         fits = [H for H in COUNTS if H < tr.H and H >= 2 * tr.k
