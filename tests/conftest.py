@@ -47,3 +47,10 @@ def load_example(monkeypatch, _paper) -> Callable[[str], ModuleType]:
     shared helper ``_paper`` as a sibling module: it is in ``sys.modules`` during the test."""
     monkeypatch.setitem(sys.modules, "_paper", _paper)
     return lambda name: _load(EXAMPLES / f"{name}.py")
+
+
+@pytest.fixture(scope="session")
+def figure_checks() -> ModuleType:
+    """tests/figure_checks.py: what an engineer reads off a figure (labels inside the figure,
+    no overlapping text, units on the axes, a legend for every marker kind)."""
+    return _load(ROOT / "tests" / "figure_checks.py")
