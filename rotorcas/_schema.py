@@ -33,7 +33,7 @@ from typing import Any
 from ._validate import bounded
 
 __all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "describe_range",
-           "held", "keys", "note", "param", "records", "table", "within"]
+           "held", "keys", "note", "param", "ranged", "records", "table", "within"]
 
 NUM, STR, LIST, TABLE, INT, PAIR = "number", "string", "list of numbers", "table", "integer", "pair"
 KINDS = (NUM, STR, LIST, TABLE, INT, PAIR)
@@ -81,6 +81,11 @@ def keys(cls: Any) -> dict[str, tuple[str, bool]]:
     """``{name: (kind, required)}`` of the declared fields, in declaration order."""
     return {f.name: (f.metadata["kind"], f.default is dataclasses.MISSING)
             for f in declared(cls)}
+
+
+def ranged(cls: Any) -> list[str]:
+    """The names of the declared fields of ``cls`` (or of an instance) that declare a range."""
+    return [f.name for f in declared(cls) if f.metadata["range"] is not None]
 
 
 def records(cls: Any) -> dict[str, type]:

@@ -294,7 +294,6 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
             raise where.error(label, None, str(exc)) from None
 
     from .model._checks import material as check_material
-    from .model._checks import within as check_range
 
     opts = data.get("rotor", {})
     try:
@@ -312,10 +311,11 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
             t = dict(t)
             if name == "bearing":
                 x, fit = t.pop("x"), t.pop("fit", None)
-                for key, rng in (("length", "bearing length"), ("diameter", "bearing diameter"),
-                                 ("clearance", "clearance"), ("viscosity", "viscosity")):
-                    try:
-                        check_range(f"bearing {key}", rng, t[key])
+                model = bearing_files.FILE_MODELS.get(t.get("model", bearing_files.DEFAULT_MODEL))
+                for key in _schema.ranged(model) if model is not None else ():
+                    try:  # the model checks them too; here the message names the key
+                        if key in t:
+                            _schema.within(model, key, t[key], f"bearing {key}")
                     except ModelError as exc:
                         raise where.error(_label(name, i), key, str(exc)) from None
                 try:

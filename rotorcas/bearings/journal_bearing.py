@@ -18,6 +18,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .. import _schema
 from .._schema import NUM, STR, param
 from .._validate import choice, finite, fmt, positive
 from ..errors import ModelError
@@ -101,11 +102,12 @@ class JournalBearing(FilmForceModel):
     """
 
     kind: str = param(kind=STR, help="bore type: " + ", ".join(KINDS))
-    length: float = param(kind=NUM, unit="m", help="axial length L")
-    diameter: float = param(kind=NUM, unit="m", help="journal diameter D")
-    clearance: float = param(kind=NUM, unit="m",
+    # the ranges are far wider than any machine: they refuse a 1e-300 or 1e308 typo up front
+    length: float = param(kind=NUM, range=(1e-5, 100.0, "m"), help="axial length L")
+    diameter: float = param(kind=NUM, range=(1e-4, 100.0, "m"), help="journal diameter D")
+    clearance: float = param(kind=NUM, range=(1e-7, 0.1, "m"),
                              help="radial clearance delta of the bore's reference circle")
-    viscosity: float = param(kind=NUM, unit="Pa s", help="dynamic viscosity eta")
+    viscosity: float = param(kind=NUM, range=(1e-7, 1e4, "Pa s"), help="dynamic viscosity eta")
     pocket_start: float | None = param(None, kind=NUM, unit="rad",
                                        help='"pocket": leading edge of the recess (default 30 deg)')
     pocket_extent: float | None = param(None, kind=NUM, unit="rad",
@@ -130,6 +132,8 @@ class JournalBearing(FilmForceModel):
         choice("kind", self.kind, KINDS)
         for name in ("length", "diameter", "clearance", "viscosity"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
+        for name in _schema.ranged(self):  # the magnitudes, against their declared ranges
+            _schema.within(self, name, getattr(self, name), f"bearing {name}")
         if self.clearance >= 0.5 * self.diameter:
             raise ModelError(
                 f"clearance={fmt(self.clearance)} m must be smaller than the journal radius "

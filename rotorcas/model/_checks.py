@@ -2,7 +2,8 @@
 
 The ranges are far wider than any machine (a legitimate value is never refused: couplings
 up to 1e15 N/m, massless shafts of 1e-9 kg/m^3) but refuse a 1e308 or 1e-300 typo with its
-accepted range instead of letting it fail inside a factorisation later.
+accepted range instead of letting it fail inside a factorisation later.  A film model
+declares and checks its own (:class:`rotorcas.bearings.JournalBearing`).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from .. import _schema
 from .._validate import bounded, finite, fmt
 from ..errors import ModelError
 
-__all__ = ["JOURNAL_REFUSE", "JOURNAL_TOLERANCE", "RANGES", "check_bearing", "check_journal",
+__all__ = ["JOURNAL_REFUSE", "JOURNAL_TOLERANCE", "RANGES", "check_journal",
            "material", "no_film_at_support", "once", "spring_on_support", "station", "within"]
 
 #: Physical ranges checked by the builder (lo, hi, unit): far wider than any machine, so a
@@ -43,10 +44,6 @@ RANGES: dict[str, tuple[float, float, str]] = {
     "gravity": (1e-6, 1e4, "m/s^2"),
     "alpha": (1e-12, 1e6, "1/s"),
     "beta": (1e-15, 1.0, "s"),
-    "clearance": (1e-7, 0.1, "m"),
-    "bearing length": (1e-5, 100.0, "m"),
-    "bearing diameter": (1e-4, 100.0, "m"),
-    "viscosity": (1e-7, 1e4, "Pa s"),
 }
 
 
@@ -106,19 +103,6 @@ def spring_on_support(spr: Any, sup: Any) -> None:
             "the spring's coefficients on them do nothing; remove the spring or the "
             "support" + (" (a pinned support takes a rotational spring: k_rot, c_rot only)"
                          if sup.kind == "pinned" else ""))
-
-
-def check_bearing(model: Any) -> None:
-    """The magnitudes of a film model that states them (a fitted bearing wraps one)."""
-    inner = getattr(model, "bearing", None)
-    for src in (model, inner):
-        if src is None:
-            continue
-        for attr, key in (("clearance", "clearance"), ("length", "bearing length"),
-                          ("diameter", "bearing diameter"), ("viscosity", "viscosity")):
-            v = getattr(src, attr, None)
-            if isinstance(v, int | float | np.floating) and not isinstance(v, bool):
-                within(f"bearing {attr}", key, float(v))
 
 
 #: A film model's journal diameter against the outer diameter of the shaft it sits on (the

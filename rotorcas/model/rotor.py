@@ -21,7 +21,6 @@ from .._validate import choice, fmt, nonnegative, positive, vector
 from ..errors import ModelError
 from ._checks import (
     RANGES,
-    check_bearing,
     check_journal,
     no_film_at_support,
     once,
@@ -318,7 +317,6 @@ class Rotor:
                 f"bearing model must provide force(y, z, ydot, zdot, speed), got {model!r}"
             )
         spec = BearingSpec(_station("bearing x", x), model)
-        check_bearing(model)
         self._check_station(spec.x, "bearing")
         if any(abs(b.x - spec.x) < 1e-9 for b in self.bearing_specs):
             raise ModelError(f"bearing at x={spec.x:g} m: there is already a bearing at this "

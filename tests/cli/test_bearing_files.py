@@ -190,3 +190,29 @@ def test_a_tabulated_bearing_says_it_has_no_file_form(tmp_path):
     with pytest.raises(rc.ModelError, match=r"a TabulatedBearing cannot be written to a problem "
                                             r"file \(only ShortBearing and FiniteBearing"):
         rc.save_problem(rotor, tmp_path / "t.toml")
+
+
+@pytest.mark.parametrize("model", list(FILE_MODELS))
+@pytest.mark.parametrize("key", ["length", "diameter", "clearance", "viscosity"])
+def test_a_declared_range_is_what_python_the_file_and_the_reference_use(tmp_path, model, key):
+    """One declaration of a film's physical range: the reference states it, the model
+    refuses a value past it at construction and a problem file names the key."""
+    cls = FILE_MODELS[model]
+    lo, hi, unit = next(f.metadata["range"] for f in dataclasses.fields(cls) if f.name == key)
+    assert f"range [{lo:g}, {hi:g}] {unit}" in NOTES["bearing"][key][1]
+    base = dict(length=0.02, diameter=0.02, clearance=3e-5, viscosity=0.03)
+    too_big = 10.0 * hi
+    if key == "clearance":  # past the range, yet smaller than the journal radius
+        base["diameter"] = 3.0 * too_big
+    for bad in (0.1 * lo, too_big):
+        with pytest.raises(rc.ModelError, match=rf"bearing {key}=.* {unit} is outside the "
+                                                rf"physical range \[{lo:g}, {hi:g}\]"):
+            cls("cylindrical", **{**base, key: bad})
+    assert getattr(cls("cylindrical", **{**base, key: lo}), key) == lo  # the bounds are in
+    text = problem_text(model, "cylindrical", None)
+    head, table = text.split("[[bearing]]", 1)
+    line = next(ln for ln in table.splitlines() if ln.startswith(f"{key} ="))
+    p = tmp_path / "bad.toml"
+    p.write_text(head + "[[bearing]]" + table.replace(line, f"{key} = {0.1 * lo!r}", 1))
+    with pytest.raises(rc.ModelError, match=rf"\[\[bearing\]\] #1 key '{key}': bearing {key}="):
+        rc.load_problem(p)
