@@ -11,8 +11,8 @@ from scipy.interpolate import CubicHermiteSpline
 
 from .errors import ModelError
 
-__all__ = ["Harmonics", "bearing_records", "harmonic_rows", "harmonics_from_samples",
-           "harmonics_of_signal", "stations"]
+__all__ = ["Harmonics", "bearing_records", "ellipse_axes", "harmonic_rows",
+           "harmonics_from_samples", "harmonics_of_signal", "stations"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,35 @@ class Harmonics:
     amplitude: np.ndarray
     phase: np.ndarray
     mean: np.ndarray
+
+    @property
+    def axes(self) -> np.ndarray:
+        """(n, 2): the major and minor semi-axes of each harmonic's orbit ellipse, m
+        (:func:`ellipse_axes`)."""
+        return np.stack(ellipse_axes(self.amplitude[:, 0], self.amplitude[:, 1],
+                                     self.phase[:, 0], self.phase[:, 1]), axis=-1)
+
+
+def ellipse_axes(amplitude_y: Any, amplitude_z: Any, phase_y: Any, phase_z: Any
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Major and minor semi-axes of the orbit ``(a_y cos(wt + phi_y), a_z cos(wt + phi_z))``.
+
+    They are the singular values of ``[Re c, Im c]`` with ``c = (a_y e^{i phi_y},
+    a_z e^{i phi_z})``: the square roots of the eigenvalues of ``Re(c c^H)``.  The major
+    semi-axis is the largest displacement of the harmonic in any direction, the number to
+    hold against a clearance or a vibration limit (the Y or Z amplitude alone can miss half
+    of it).
+
+    >>> [round(float(v), 12) for v in ellipse_axes(3.0, 3.0, 0.0, np.pi / 2)]  # a circle
+    [3.0, 3.0]
+    >>> [round(float(v), 12) for v in ellipse_axes(3.0, 4.0, 0.0, 0.0)]  # a line at 53 deg
+    [5.0, 0.0]
+    """
+    ay, az = np.asarray(amplitude_y, float), np.asarray(amplitude_z, float)
+    c = np.cos(np.asarray(phase_y, float) - np.asarray(phase_z, float))
+    mean = 0.5 * (ay**2 + az**2)
+    root = np.sqrt((0.5 * (ay**2 - az**2)) ** 2 + (ay * az * c) ** 2)
+    return np.sqrt(mean + root), np.sqrt(np.maximum(mean - root, 0.0))
 
 
 def harmonics_of_signal(coeffs: np.ndarray, speed: float, n: int, period_multiple: int = 1
@@ -114,6 +143,7 @@ def harmonic_rows(obj: Any, xs: list[float], n: int = 3) -> list[dict[str, Any]]
         h = obj.harmonics(x, n)
         rows.append({"x_m": x, "amplitude_y_m": h.amplitude[:, 0].tolist(),
                      "amplitude_z_m": h.amplitude[:, 1].tolist(),
+                     "major_semi_axis_m": h.axes[:, 0].tolist(),
                      "phase_y_rad": h.phase[:, 0].tolist(), "phase_z_rad": h.phase[:, 1].tolist(),
                      "mean_y_m": float(h.mean[0]), "mean_z_m": float(h.mean[1])})
     return rows

@@ -9,6 +9,7 @@ from typing import Any
 from ..dynamics import NONLINEARITIES
 from ..periodic.continuation import Branch, continuation
 from ._base import SPEED, Analysis, Context, OptionError, Options, option
+from ._common import duration
 
 __all__ = ["ANALYSIS", "ContinuationOptions"]
 
@@ -81,7 +82,7 @@ def run(ctx: Context, opts: ContinuationOptions) -> Branch:
 
 def echo(br: Branch, s: dict[str, Any]) -> list[str]:
     wall = s.get("wall_time_s")
-    took = f" in {wall:.2f} s" if wall is not None else ""
+    took = f" in {duration(wall)}" if wall is not None else ""
     found = ", ".join(f"{b.kind} at {b.speed:.2f} rad/s" for b in br.bifurcations)
     if not br.completed:  # nothing is known past the last point
         found = (found + "; " if found else "") + "INCOMPLETE: " + (br.message or "stopped "

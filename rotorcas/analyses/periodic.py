@@ -8,7 +8,7 @@ from typing import Any
 from ..dynamics import NONLINEARITIES
 from ..periodic.steady import METHODS, PeriodicOrbit, periodic_orbit
 from ._base import SPEED, Analysis, Context, Options, option
-from ._common import harmonic_lines
+from ._common import duration, harmonic_lines
 
 __all__ = ["ANALYSIS", "PeriodicOptions"]
 
@@ -45,7 +45,7 @@ def run(ctx: Context, opts: PeriodicOptions) -> PeriodicOrbit:
 
 def echo(orb: PeriodicOrbit, s: dict[str, Any]) -> list[str]:
     wall = s.get("wall_time_s")
-    took = f", {1e3 * wall:.1f} ms" if wall is not None else ""
+    took = f", {duration(wall)}" if wall is not None else ""
     mu = s["max_floquet_multiplier_modulus"]
     return [f"periodic @ {orb.speed:g} rad/s ({orb.method}, H={orb.harmonics_used}{took}): "
             f"stable={orb.stable}, max|mu|=" + (f"{mu:.4f}" if mu is not None else "n/a"),

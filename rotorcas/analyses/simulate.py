@@ -10,7 +10,7 @@ from typing import Any
 from ..dynamics import METHODS, NONLINEARITIES, Simulation, simulate
 from ..dynamics.newmark import NEWTON_CAP
 from ._base import MAX_STEPS, SPEED, Analysis, Context, OptionError, Options, option
-from ._common import harmonic_lines
+from ._common import duration, harmonic_lines
 
 __all__ = ["ANALYSIS", "SimulateOptions"]
 
@@ -74,7 +74,7 @@ def _peak_lines(rows: list[dict[str, Any]], n: int = 4) -> list[str]:
 
 def echo(sim: Simulation, s: dict[str, Any]) -> list[str]:
     wall = s.get("wall_time_s")
-    took = f", {wall:.2f} s" if wall is not None else ""
+    took = f", {duration(wall)}" if wall is not None else ""
     k = sim.period_multiple
     period = ("not periodic" if k is None else
               "period 1 revolution" if k == 1 else f"period {k} revolutions")
