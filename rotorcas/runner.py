@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import signal
 import sys
 import threading
@@ -34,6 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from .analyses import ANALYSES, Context
+from .analyses._common import duration
 from .errors import ConvergenceError, ModelError
 from .problem import Problem
 from .results import DPI, atomic_write_text, to_plain
@@ -46,22 +48,36 @@ log = logging.getLogger("rotorcas")
 
 
 class ProgressBar:
-    """A text progress bar on stderr (only when it is a terminal), or silence.
+    """Progress of one analysis on stderr: a bar on a terminal; off a terminal (a pipe, a
+    log file, CI) a line at each tenth of the way reached ``every`` seconds or more after the
+    last, logged at INFO (``rotorcas -v``), so that a long analysis says how far it has got
+    and a short one stays one line.
 
     Called as ``bar(done, total)``; with ``start`` given, progress is measured from it
-    (a continuation reports its current speed).
+    (a continuation reports its current speed).  ``quiet`` silences both.
     """
+
+    every = 2.0  # s between progress lines off a terminal
 
     def __init__(self, label: str, quiet: bool = False, width: int = 30,
                  start: float = 0.0) -> None:
         self.label, self.width, self.start = label, width, start
-        self.quiet = quiet or not sys.stderr.isatty()
+        self.quiet = quiet
+        self.terminal = sys.stderr.isatty()
         self._last = -1.0
+        self._t0 = self._said = time.perf_counter()
 
     def __call__(self, done: float, total: float) -> bool:
         if self.quiet or total == self.start:
             return True
         frac = min(max((done - self.start) / (total - self.start), 0.0), 1.0)
+        if not self.terminal:
+            step = math.floor(10 * frac + 1e-9) / 10
+            now = time.perf_counter()
+            if step > self._last and step > 0 and now - self._said >= self.every:
+                self._last, self._said = step, now
+                log.info("  %s %3.0f %% (%s)", self.label, 100 * step, duration(now - self._t0))
+            return True
         if frac - self._last < 0.02 and frac < 1.0:
             return True
         self._last = frac
@@ -231,9 +247,12 @@ def _run_all(problem: Problem, out: Path, todo: list[str], options: dict[str, An
         decl = ANALYSES[name]
         if name in summary:  # an earlier run's section must not pass for this run's
             summary[name] = {"state": "running"}
+        log.info("%s: started", name)
+        log.debug("%s options: %s", name, options[name])
         t0 = time.perf_counter()
         result = decl.run(ctx, options[name])
         wall = time.perf_counter() - t0
+        log.info("%s: done in %s", name, duration(wall))
         ctx.results[name] = result
         sec = result.summary()
         if decl.timed:
