@@ -26,7 +26,7 @@ METHODS = ("newton", "ipopt")
 
 def static(
     rotor: Rotor,
-    speed: float = 0.0,
+    speed: float | None = None,
     method: str = "newton",
     tol: float = 1e-10,
     max_iter: int = 100,
@@ -38,8 +38,10 @@ def static(
     ----------
     rotor : Rotor
         The rotor (supports, springs, couplings with their misalignment, oil-film bearings).
-    speed : float
-        Spin speed, rad/s; must be > 0 when the rotor has oil-film bearings.
+    speed : float, optional
+        Spin speed, rad/s.  Required (> 0) when the rotor has oil-film bearings, whose load
+        capacity grows with it; a rotor without films may omit it (its equilibrium does
+        not depend on the speed, and is reported at 0).
     method : {"newton", "ipopt"}
         Algorithm 2.4a or eq. 5 with Ipopt (see :mod:`rotorcas.equilibrium`).
     tol : float
@@ -73,11 +75,18 @@ def static(
     True
     """
     choice("static method", method, METHODS)
+    model = rotor.model
+    if speed is None:
+        if model.bearings:
+            raise ModelError(
+                "rc.static(rotor) needs the spin speed of a rotor with oil-film bearings: "
+                "their load capacity grows with it (no speed carries a load); give it, e.g. "
+                "rc.static(rotor, speed=500.0) for 500 rad/s, or rc.rpm(4775) from rpm")
+        speed = 0.0
     speed = finite("speed", speed)
     positive("tol", tol)
     if not isinstance(max_iter, int | np.integer) or max_iter < 1:
         raise ModelError(f"max_iter must be a positive integer, got {fmt(max_iter)}")
-    model = rotor.model
     if model.bearings:
         positive("speed (the oil films need the journal to spin)", speed)
     check_supported(model)

@@ -58,6 +58,8 @@ def _as_system(rotor: Rotor | DynamicSystem, speed: float | None, nonlinearity: 
         if speed is not None and abs(speed - rotor.speed) > 1e-12 * rotor.speed:
             raise ModelError(f"the system was built at {rotor.speed:g} rad/s, not {speed:g}")
         return rotor
+    if speed is None and equilibrium is not None:  # the speed the equilibrium was found at
+        speed = equilibrium.speed
     if speed is None:
         raise ModelError("periodic_orbit needs the spin speed: periodic_orbit(rotor, speed=...)")
     return dynamic_system(rotor, positive("speed", speed), nonlinearity, equilibrium)
@@ -87,8 +89,9 @@ def periodic_orbit(
     rotor : Rotor or DynamicSystem
         The rotor (its equation of motion is built at ``speed`` as for :func:`rc.simulate`),
         or an equation of motion built by hand.
-    speed : float
-        Spin speed, rad/s.
+    speed : float, optional
+        Spin speed, rad/s; by default the speed of ``equilibrium`` (one of the two is
+        needed for a rotor).
     nonlinearity : {"linear", "quadratic", "quadratic-full", "film"}
         As for :func:`rotorcas.simulate`.
     method : {"fourier", "collocation"}

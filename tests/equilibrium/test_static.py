@@ -242,3 +242,22 @@ def test_D_is_the_old_name_of_displacements():
         old = eq.D
     assert old is eq.displacements
     np.testing.assert_array_equal(eq.displacement(0.5), eq.displacements[8:12])
+
+
+def test_a_rotor_with_films_needs_a_speed_and_one_without_does_not():
+    paper = load_problem(PROBLEMS / "sarkar2010.toml").rotor
+    with pytest.raises(rc.ModelError, match=r"needs the spin speed .* rc\.static\(rotor, "
+                                            r"speed=500\.0\)"):
+        rc.static(paper)
+    np.testing.assert_array_equal(rc.static(paper, 500.0).displacements,
+                                  rc.static(paper, speed=500.0).displacements)
+    rigid = rc.Rotor()
+    rigid.shaft(np.linspace(0.0, 1.0, 5), diameter=0.02)
+    rigid.support(0.0, "pinned")
+    rigid.support(1.0, "pinned")
+    eq = rc.static(rigid)  # no film: the equilibrium does not depend on the speed
+    assert eq.speed == 0.0
+    np.testing.assert_array_equal(eq.displacements, rc.static(rigid, 300.0).displacements)
+    # the orbit takes its speed from the equilibrium it is given
+    orb = rc.periodic_orbit(paper, equilibrium=rc.static(paper, 500.0), floquet=False)
+    assert orb.speed == 500.0
