@@ -78,17 +78,20 @@ def option(
     min_positive: float | None = None,
     cli: bool = True,
     parse: Callable[[Any], Any] | None = None,
+    renamed: dict[str, str] | None = None,
 ) -> Any:
     """A field of an options dataclass with its help text, unit and accepted range.
 
     ``gt``/``ge``/``le``/``lt`` bound a number (each entry of a list); ``choices`` lists the
-    accepted strings; ``min_len``/``max_len`` bound a list's length and ``increasing`` asks
-    for strictly increasing entries; ``min_positive`` refuses values between 0 and it (0 itself
-    allowed).  Without ``default`` the option is required.  ``cli=False`` keeps it out of the
-    command-line flags.  An option typed ``tuple[str, ...]`` or
-    ``tuple[Any, ...]`` (a structured value: probes, a list of names, a table of bounds) is
-    checked and normalised by ``parse(value)``, which raises :class:`OptionError`; its flag
-    (unless ``cli=False``) takes one or more strings, handed to ``parse`` as a list.
+    accepted strings (``renamed`` maps old names, still accepted but not advertised, to
+    the choices that replaced them); ``min_len``/``max_len`` bound a list's length and
+    ``increasing`` asks for strictly increasing entries; ``min_positive`` refuses values
+    between 0 and it (0 itself allowed).  Without ``default`` the option is required.
+    ``cli=False`` keeps it out of the command-line flags.  An option typed
+    ``tuple[str, ...]`` or ``tuple[Any, ...]`` (a structured value: probes, a list of
+    names, a table of bounds) is checked and normalised by ``parse(value)``, which raises
+    :class:`OptionError`; its flag (unless ``cli=False``) takes one or more strings, handed
+    to ``parse`` as a list.
 
     An option whose ``unit`` is ``"rad/s"`` is a speed: a problem file may give it as
     ``<name>_rpm`` or ``<name>_hz`` instead (exactly one spelling), and its value in the file
@@ -98,7 +101,7 @@ def option(
     meta = {"help": help, "unit": unit, "gt": gt, "ge": ge, "le": le, "lt": lt,
             "choices": choices, "min_len": min_len, "max_len": max_len,
             "increasing": increasing, "min_positive": min_positive, "cli": cli,
-            "parse": parse}
+            "parse": parse, "renamed": dict(renamed or {})}
     if default is _NO_DEFAULT:
         return field(metadata=meta)
     return field(default=default, metadata=meta)
@@ -344,7 +347,7 @@ def _check(name: str, value: Any, tp: Any, meta: Mapping[str, Any]) -> Any:
         if not isinstance(value, str):
             raise OptionError(name, f"must be a string, got {value!r}")
         choices = meta.get("choices")
-        if choices and value not in choices:
+        if choices and value not in choices and value not in meta.get("renamed", {}):
             raise OptionError(name, f"{value!r} is not one of {', '.join(map(repr, choices))}"
                               + suggest(value, choices))
         return value
@@ -467,7 +470,10 @@ class Analysis:
             rng = _describe(meta)
             text = (meta.get("help") or f.name) + unit + (f"; {rng}" if rng else "")
             if f.default is not _NO_DEFAULT and f.default is not None:
-                text += f" (default {f.default})"
+                # as it is typed: a list as its words, not a Python tuple
+                shown = (" ".join(map(str, f.default)) if isinstance(f.default, tuple | list)
+                         else f.default)
+                text += f" (default {shown})"
             kw: dict[str, Any] = {"dest": f"opt_{f.name}", "default": None, "help": text}
             if meta.get("unit") == SPEED_UNIT:
                 # a speed: a number (rad/s) or a string with its unit, read by parse_speed
@@ -485,7 +491,8 @@ class Analysis:
             else:
                 kw["type"] = {"int": int, "float": float, "str": str}[kind]
                 if meta.get("choices"):
-                    kw["choices"] = meta["choices"]
+                    kw["choices"] = (*meta["choices"], *meta.get("renamed", {}))
+                    kw["metavar"] = "{" + ",".join(meta["choices"]) + "}"
                 else:
                     kw["metavar"] = f.name.upper()
             parser.add_argument(*flags, **kw)

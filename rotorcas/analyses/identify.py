@@ -105,8 +105,8 @@ class IdentifyOptions(Options):
     rank_tol: float = option(1e-7, help="relative singular value below which a direction is "
                              "not identifiable", gt=0, lt=1)
     approach: str = option("nested", help="Gauss-Newton on the unknowns with the states "
-                           "solved inside, or Ipopt on all (\"reduced\": the old name of "
-                           "\"nested\")", choices=(*APPROACHES, "reduced"))
+                           "solved inside (nested), or Ipopt on all (simultaneous)",
+                           choices=APPROACHES, renamed={"reduced": "nested"})
     max_iter: int = option(100, help="iteration limit", ge=1)
     misfit_p: float = option(1e-3, help="p-value of the fit's chi-square below which the fit "
                              "is flagged as a misfit (the model does not explain the data "
