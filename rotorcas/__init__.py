@@ -76,3 +76,19 @@ __all__ = [
     "unbalance_response",
     "units",
 ]
+
+#: submodules imported on first use (``rc.plot`` loads matplotlib, which ``import rotorcas``
+#: does not need)
+_LAZY = ("plot", "post")
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'rotorcas' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_LAZY])

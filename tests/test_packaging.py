@@ -158,3 +158,16 @@ def test_escape_bars_leaves_code_alone():
     assert lines == [r"-Re(lambda) / \|lambda\|, \|Y\|^2", ">>> a | b", "| table |",
                      "``x | y``",
                      r"1e-3 \|lambda\|) are left out, but not from ``all | eigenvalues``"]
+
+
+def test_plot_is_an_attribute_loaded_on_first_use():
+    """``rc.plot`` without ``import rotorcas.plot``; ``import rotorcas`` itself does not load
+    matplotlib."""
+    code = ("import sys, rotorcas as rc; before = 'matplotlib' in sys.modules; "
+            "f = rc.plot.orbit_figure; print(before, 'matplotlib' in sys.modules, "
+            "'plot' in dir(rc))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False", "True", "True"]
+    with pytest.raises(AttributeError, match="no attribute 'plott'"):
+        rc.plott  # noqa: B018

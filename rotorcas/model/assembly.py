@@ -116,6 +116,13 @@ class Model:
     supports: tuple[SupportRecord, ...]
     couplings: tuple[CouplingRecord, ...]
 
+    def __repr__(self) -> str:
+        """A summary (the matrices and arrays are its attributes: ``model.M``, ...)."""
+        return (f"Model({self.n_nodes} nodes, {self.n_dofs} DOFs, x = {self.x.min():g}-"
+                f"{self.x.max():g} m, {len(self.bearings)} oil-film bearings, "
+                f"{len(self.couplings)} couplings ({self.ties.shape[0]} tied DOFs), "
+                f"{self.fixed.size} fixed DOFs, {len(self.unbalances)} unbalances)")
+
     # -- DOF map -----------------------------------------------------------------------------
     @property
     def n_nodes(self) -> int:

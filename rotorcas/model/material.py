@@ -51,5 +51,7 @@ class Material:
         return self.E / (2.0 * (1.0 + self.nu))
 
 
-#: Mild steel, the paper's shaft material.
+#: The default material: a structural steel, E = 211 GPa, rho = 7810 kg/m^3, nu = 0.3 (the
+#: paper's "mild steel" takes the same values).  Give a shaft or the rotor another
+#: ``Material(E=..., rho=..., nu=...)`` for other metals.
 STEEL = Material(E=2.11e11, rho=7810.0, nu=0.3, name="steel")

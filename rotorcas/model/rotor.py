@@ -391,6 +391,54 @@ class Rotor:
         """The oil-film bearings in axial order, each with ``.x`` and ``.model``."""
         return sorted(self.bearing_specs, key=lambda b: b.x)
 
+    def __str__(self) -> str:
+        """What the rotor holds, one line per kind of component (``repr`` gives every field).
+
+        >>> import rotorcas as rc
+        >>> r = rc.Rotor()
+        >>> r.shaft([0.0, 0.3, 0.6], diameter=0.02); r.disk(0.3, mass=10.0, Ip=0.1, Id=0.05)
+        >>> r.support(0.0, "pinned"); r.support(0.6, "pinned"); r.unbalance(0.3, me=1e-4)
+        >>> print(r)
+        Rotor (timoshenko beams, steel, gravity 9.81 m/s^2)
+          shafts: 1, x = 0-0.6 m, diameters 0.02 m
+          disks: 1 at x = 0.3 m
+          supports: 2 at x = 0, 0.6 m (pinned, pinned)
+          unbalances: 1 at x = 0.3 m (me = 0.0001 kg m)
+        """
+        def at(items: Any) -> str:
+            return ", ".join(f"{it.x:g}" for it in items)
+
+        m = self.material
+        mat = m.name or f"E = {m.E:g} Pa, rho = {m.rho:g} kg/m^3"
+        lines = [f"Rotor ({self.beam} beams, {mat}, gravity {self.gravity:g} m/s^2)"]
+        if self.shafts:
+            xs = [x for s in self.shafts for x in s.stations]
+            ds = sorted({s.diameter for s in self.shafts})
+            lines.append(f"  shafts: {len(self.shafts)}, x = {min(xs):g}-{max(xs):g} m, "
+                         f"diameters {', '.join(f'{d:g}' for d in ds)} m")
+        parts = [("couplings", self.couplings, ""), ("disks", self.disks, ""),
+                 ("point masses", self.point_masses, ""),
+                 ("supports", self.supports,
+                  ", ".join(s.kind for s in self.supports)),
+                 ("springs", self.springs, ""),
+                 ("bearings", self.bearings,
+                  ", ".join(f"{type(b.model).__name__} {getattr(b.model, 'kind', '')}".strip()
+                            for b in self.bearings)),
+                 ("unbalances", self.unbalances,
+                  ", ".join(f"me = {u.me:g} kg m" for u in self.unbalances)),
+                 ("misalignments", self.misalignments,
+                  "; ".join(f"parallel {1e6 * a.parallel[0]:g}, {1e6 * a.parallel[1]:g} um, "
+                            f"angular {1e3 * a.angular[0]:g}, {1e3 * a.angular[1]:g} mrad"
+                            for a in self.misalignments))]
+        for name, items, detail in parts:
+            if items:
+                lines.append(f"  {name}: {len(items)} at x = {at(items)} m"
+                             + (f" ({detail})" if detail else ""))
+        if any(self.rayleigh):
+            lines.append(f"  damping: alpha = {self.rayleigh[0]:g} 1/s, beta = "
+                         f"{self.rayleigh[1]:g} s")
+        return "\n".join(lines)
+
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         state["_model"] = None  # rebuilt where it is needed (e.g. in a sweep's worker)

@@ -1,5 +1,7 @@
 """The Rotor builder: DOF map, lookups and the errors a user meets."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -204,3 +206,16 @@ def test_a_journal_close_to_the_shaft_is_accepted_or_warned():
         table = rc.bearings.TabulatedBearing(_journal(d), n_eps=8, n_alpha=12)
         with pytest.raises(rc.ModelError, match="journal diameter"):
             simple().bearing(0.3, table)
+
+
+def test_print_rotor_and_model_summarise_instead_of_dumping_arrays():
+    paper = rc.load_problem(Path(__file__).resolve().parents[2] / "problems"
+                            / "sarkar2010.toml").rotor
+    text = str(paper)
+    assert "bearings: 1 at x = 0.2205 m (ShortBearing cylindrical)" in text
+    assert "misalignments: 1 at x = 0.03 m (parallel 1000, 0 um, angular 0, 0 mrad)" in text
+    assert "unbalances: 1 at x = 0.4745 m (me = 0.000125 kg m)" in text
+    m = repr(paper.model)
+    assert m.startswith("Model(11 nodes, 44 DOFs, x = 0-0.5705 m, 1 oil-film bearings")
+    assert "array" not in m and len(m) < 200
+    assert "ShaftSpec(" in repr(paper)  # repr keeps every field
