@@ -27,13 +27,16 @@ rotorcas.errors.ModelError: pad width=2.0 m is outside the physical range [0.000
 from __future__ import annotations
 
 import dataclasses
+import math
 from numbers import Integral
 from typing import Any
 
 from ._validate import bounded
+from .errors import ModelError
 
-__all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "describe_range",
-           "held", "keys", "note", "param", "ranged", "records", "table", "within"]
+__all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "degree_keys",
+           "describe_range", "from_degrees", "held", "keys", "note", "param", "ranged",
+           "records", "table", "within"]
 
 NUM, STR, LIST, TABLE, INT, PAIR = "number", "string", "list of numbers", "table", "integer", "pair"
 KINDS = (NUM, STR, LIST, TABLE, INT, PAIR)
@@ -86,6 +89,41 @@ def keys(cls: Any) -> dict[str, tuple[str, bool]]:
 def ranged(cls: Any) -> list[str]:
     """The names of the declared fields of ``cls`` (or of an instance) that declare a range."""
     return [f.name for f in declared(cls) if f.metadata["range"] is not None]
+
+
+def degree_notes(cls: Any) -> dict[str, tuple[str, str]]:
+    """``{"<name>_deg": (unit, help)}`` of the declared angles, for the documentation."""
+    return {alt: ("deg", f"{name} in degrees (instead of {name}, rad)")
+            for alt, name in degree_keys(cls).items()}
+
+
+def degree_keys(cls: Any) -> dict[str, str]:
+    """``{"<name>_deg": name}`` of the declared angles (unit rad): a problem file may give
+    an angle in degrees under that key instead (exactly one of the two spellings)."""
+    return {f"{f.name}_deg": f.name for f in declared(cls) if f.metadata["unit"] == "rad"}
+
+
+def from_degrees(table: dict[str, Any], degrees: dict[str, str]) -> dict[str, Any]:
+    """``table`` with each ``<name>_deg`` key of ``degrees`` (:func:`degree_keys`) replaced
+    by ``name`` in rad (a number, or each entry of a list or pair).
+
+    >>> from_degrees({"x": 0.3, "phase_deg": 90.0}, {"phase_deg": "phase"})
+    {'x': 0.3, 'phase': 1.5707963267948966}
+    >>> from_degrees({"phase": 0.0, "phase_deg": 90.0}, {"phase_deg": "phase"})
+    Traceback (most recent call last):
+    ...
+    rotorcas.errors.ModelError: phase_deg: give phase (rad) or phase_deg (deg), not both
+    """
+    out = dict(table)
+    for alt, name in degrees.items():
+        if alt not in out:
+            continue
+        if name in out:
+            raise ModelError(f"{alt}: give {name} (rad) or {alt} (deg), not both")
+        v = out.pop(alt)
+        out[name] = [math.radians(x) for x in v] if isinstance(v, list | tuple) else \
+            math.radians(v)
+    return out
 
 
 def records(cls: Any) -> dict[str, type]:

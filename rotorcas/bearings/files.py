@@ -64,6 +64,11 @@ def _keys() -> tuple[dict[str, tuple[str, bool]], dict[str, tuple[str, str]]]:
                 users = " or ".join(repr(n) for n, o in models.items() if key in o)
                 keys[key] = (f.metadata["kind"], False)
                 notes[key] = _note(FILE_MODELS[name], key, users)
+    for name, cls in FILE_MODELS.items():  # an angle in degrees, as <key>_deg
+        for alt, key in _schema.degree_keys(cls).items():
+            if alt not in keys:
+                keys[alt] = (keys[key][0], False)
+                notes[alt] = _schema.degree_notes(cls)[alt]
     keys["fit"] = (STR, False)
     notes["fit"] = ("", "load-deflection table (CSV, relative to the file): the fitted F-hat "
                         "of eq. 12-13")
@@ -76,8 +81,8 @@ KEYS, NOTES = _keys()
 
 
 def from_table(table: dict[str, Any]) -> Any:
-    """The film model of a ``[[bearing]]`` table's keys (``model`` and the model's fields;
-    without ``x`` and ``fit``).
+    """The film model of a ``[[bearing]]`` table's keys (``model`` and the model's fields,
+    an angle in degrees as ``<key>_deg``; without ``x`` and ``fit``).
 
     Raises
     ------
@@ -89,6 +94,7 @@ def from_table(table: dict[str, Any]) -> Any:
     cls = FILE_MODELS.get(model)
     if cls is None:
         raise ModelError(f"model must be {' or '.join(map(repr, FILE_MODELS))}, got {model!r}")
+    keys = _schema.from_degrees(keys, _schema.degree_keys(cls))
     foreign = [k for k in keys if k not in _schema.keys(cls)]
     if foreign:
         owners = [n for n, c in FILE_MODELS.items() if all(k in _schema.keys(c) for k in foreign)]

@@ -50,7 +50,7 @@ from .components import (
 from .material import Material
 from .rotor import Rotor
 
-__all__ = ["COMPONENTS", "KEYS", "NOTES", "SINGLES", "SUBTABLES", "Component", "Single",
+__all__ = ["COMPONENTS", "DEGREES", "KEYS", "NOTES", "SINGLES", "SUBTABLES", "Component", "Single",
            "TableError", "from_table", "to_table"]
 
 
@@ -93,9 +93,13 @@ _RECORDS: dict[str, type] = {**{name: t.record for name, t in SINGLES.items()},
                              **{name: t.record for name, t in COMPONENTS.items()}}
 #: ``{table: {key: (kind, required)}}``, the loader's schema, and ``{table: {key: (unit,
 #: help)}}``, the documentation's, of every table above
-KEYS = {name: _schema.keys(cls) for name, cls in _RECORDS.items()}
-NOTES = {name: {key: _schema.note(cls, key) for key in KEYS[name]}
-         for name, cls in _RECORDS.items()}
+#: (an angle, unit rad, may also be given as ``<key>_deg``: :data:`DEGREES`)
+DEGREES = {name: _schema.degree_keys(cls) for name, cls in _RECORDS.items()}
+KEYS = {name: {**_schema.keys(cls), **{alt: (_schema.keys(cls)[key][0], False)
+                                       for alt, key in DEGREES[name].items()}}
+        for name, cls in _RECORDS.items()}
+NOTES = {name: {**{key: _schema.note(cls, key) for key in _schema.keys(cls)},
+                **_schema.degree_notes(cls)} for name, cls in _RECORDS.items()}
 #: ``{table: {key: record}}`` of the sub-tables (a component's own ``material``)
 SUBTABLES = {name: _schema.records(cls) for name, cls in _RECORDS.items()
              if _schema.records(cls)}
@@ -111,15 +115,15 @@ class TableError(ModelError):
 
 
 def from_table(name: str, table: dict[str, Any]) -> dict[str, Any]:
-    """The builder keywords of a (validated) table ``name``: its keys, each sub-table made
-    its record.
+    """The builder keywords of a (validated) table ``name``: its keys (an angle given in
+    degrees as ``<key>_deg`` converted to rad), each sub-table made its record.
 
     Raises
     ------
     TableError
         A sub-table its record refuses (a material with nu = 0.7).
     """
-    out = dict(table)
+    out = _schema.from_degrees(table, DEGREES.get(name, {}))
     for key, record in SUBTABLES.get(name, {}).items():
         if key in out:
             try:

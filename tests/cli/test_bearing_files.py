@@ -15,6 +15,7 @@ import pytest
 import rotorcas as rc
 from rotorcas import _schema
 from rotorcas.bearings import FILE_MODELS, KINDS
+from rotorcas.bearings import files as bearing_files
 from rotorcas.problem import COMPONENTS, NOTES
 
 ROTOR = """\
@@ -155,9 +156,14 @@ def _written(tmp_path, text):
 def test_bearing_keys_are_the_film_models_fields():
     keys = COMPONENTS["bearing"]
     fields = {f.name: f for cls in FILE_MODELS.values() for f in dataclasses.fields(cls)}
-    assert set(keys) == {"x", "model", "fit", *fields}
+    angles = {f"{k}_deg" for k, f in fields.items() if f.metadata["unit"] == "rad"}
+    assert angles == {"pocket_start_deg", "pocket_extent_deg", "lobe_start_deg"}
+    assert set(keys) == {"x", "model", "fit", *fields, *angles}
     for name, f in fields.items():
         assert keys[name][0] == f.metadata["kind"], name
+    brg = bearing_files.from_table({"kind": "pocket", "length": 0.01, "diameter": 0.02,
+                                  "clearance": 3e-5, "viscosity": 0.03, "pocket_start_deg": 45})
+    assert brg.pocket_start == pytest.approx(math.pi / 4, rel=1e-15)
     shared = set.intersection(*({f.name for f in dataclasses.fields(c)}
                                 for c in FILE_MODELS.values()))
     required = {k for k, (_, req) in keys.items() if req}

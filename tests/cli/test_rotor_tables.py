@@ -130,7 +130,8 @@ def test_every_component_table_takes_the_fields_of_its_record_and_builder():
     assert set(COMPONENTS) == {*rotor_files.COMPONENTS, "bearing"}
     for name, comp in rotor_files.COMPONENTS.items():
         fields = dataclasses.fields(comp.record)
-        assert list(COMPONENTS[name]) == [f.name for f in fields], name
+        angles = [f"{f.name}_deg" for f in fields if f.metadata.get("unit") == "rad"]
+        assert list(COMPONENTS[name]) == [f.name for f in fields] + angles, name
         assert {k for k, (_, req) in COMPONENTS[name].items() if req} == \
             {f.name for f in fields if f.default is dataclasses.MISSING}, name
         # the builder call the table replays takes exactly these keywords
@@ -139,7 +140,7 @@ def test_every_component_table_takes_the_fields_of_its_record_and_builder():
         if name == "spring":  # x, then the coefficients as **keywords
             assert named == ["x"]
         else:
-            assert named == list(COMPONENTS[name]), name
+            assert named == [f.name for f in fields], name
         # and the builder keeps its calls in the declared attribute
         assert comp.attribute in {f.name for f in dataclasses.fields(rc.Rotor)}
     assert SINGLE["material"] == {"E": ("number", True), "rho": ("number", True),
@@ -166,8 +167,9 @@ def test_the_loader_accepts_exactly_the_declared_keys(tmp_path, name):
     schema = {**SINGLE, **COMPONENTS}[name]
     assert _accepted(tmp_path, label) == list(schema)
     if name in COMPONENTS and name != "bearing":
-        record = rotor_files.COMPONENTS[name].record
-        assert _accepted(tmp_path, label) == [f.name for f in dataclasses.fields(record)]
+        fields = dataclasses.fields(rotor_files.COMPONENTS[name].record)
+        assert _accepted(tmp_path, label) == [f.name for f in fields] + [
+            f"{f.name}_deg" for f in fields if f.metadata.get("unit") == "rad"]
     # each required key, left out, is missing
     for key, (_, required) in schema.items():
         if not required:
@@ -300,3 +302,31 @@ def test_an_edited_table_keeps_the_keys_its_file_gave_at_their_defaults(tmp_path
     assert "diameter" not in again.data["coupling"][0]
     assert again.rotor.couplings[0].diameter == 0.06
     identical(prob.rotor, again.rotor)
+
+
+@pytest.mark.parametrize("table, key, rad", [
+    ("unbalance", "phase", "0.5235987755982988"),
+    ("misalignment", "angular", "[0.0, -0.0017453292519943296]"),
+])
+def test_an_angle_may_be_given_in_degrees(tmp_path, table, key, rad):
+    """Every angle of a table (unit rad) also takes ``<key>_deg``, as probes take
+    ``angle_deg``; the two spellings load the same rotor, and both at once are refused."""
+    deg = "30.0" if key == "phase" else "[0.0, -0.1]"
+    text = (PROBLEMS / "sarkar2010.toml").read_text()
+    head, rest = text.split(f"[[{table}]]\n", 1)
+    block, tail = rest.split("\n\n", 1) if "\n\n" in rest else (rest, "")
+    lines = [ln for ln in block.splitlines() if not ln.startswith(f"{key} =")]
+
+    def write(extra: str, stem: str) -> Path:
+        p = tmp_path / f"{stem}.toml"
+        p.write_text(head + f"[[{table}]]\n" + "\n".join([*lines, extra]) + "\n\n" + tail)
+        return p
+
+    in_rad = rc.load_problem(write(f"{key} = {rad}", "rad")).rotor
+    in_deg = rc.load_problem(write(f"{key}_deg = {deg}", "deg")).rotor
+    assert in_rad == in_deg
+    assert NOTES[table][f"{key}_deg"][0] == "deg"
+    both = write(f"{key} = {rad}\n{key}_deg = {deg}", "both")
+    with pytest.raises(rc.ModelError, match=rf"give {key} \(rad\) or {key}_deg \(deg\), not "
+                                            "both"):
+        rc.load_problem(both)
