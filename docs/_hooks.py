@@ -52,19 +52,18 @@ class OutputScraper:
 
 
 def _rows(schema: dict[str, Any], notes: dict[str, Any] | None = None
-          ) -> list[tuple[str, str, str]]:
-    """(key, kind, use) per key; ``use`` says required or optional, then the key's unit and
-    help (its default and accepted range included) from its declaration
-    (``rotorcas.problem.NOTES``: the component records' and film models' fields)."""
+          ) -> list[tuple[str, str, str, str, str]]:
+    """(key, kind, unit, required or optional, meaning) per key: the unit and the meaning
+    (its help, default and accepted range) from its declaration (``rotorcas.problem.NOTES``:
+    the component records' and film models' fields)."""
     rows = []
     for key, spec in schema.items():
         if isinstance(spec, tuple) and len(spec) == 2:
             kind, required = spec
             unit, text = (notes or {}).get(key, ("", ""))
-            use = ["required" if required else "optional", unit, text]
-            rows.append((key, str(kind), "; ".join(u for u in use if u)))
+            rows.append((key, str(kind), unit, "required" if required else "optional", text))
         else:
-            rows.append((key, str(spec), ""))
+            rows.append((key, str(spec), "", "", ""))
     return rows
 
 
@@ -121,10 +120,13 @@ def write_problem_reference(path: Path) -> None:
         for name, schema in tables.items():
             head = fmt.format(name)
             out += [f"``{head}``", "", ".. list-table::", "   :header-rows: 1",
-                    "   :widths: 20 15 65", "", "   * - key", "     - kind", "     - use"]
+                    "   :widths: 18 12 10 10 50", "", "   * - key", "     - kind",
+                    "     - unit", "     - use", "     - meaning (default; accepted range)"]
             notes = getattr(problem, "NOTES", {}).get(name)
-            for key, kind, req in _rows(schema if isinstance(schema, dict) else {}, notes):
-                out += [f"   * - ``{key}``", f"     - {kind}", f"     - {req}"]
+            for key, kind, unit, req, text in _rows(schema if isinstance(schema, dict) else {},
+                                                    notes):
+                out += [f"   * - ``{key}``", f"     - {kind}", f"     - {unit}",
+                        f"     - {req}", f"     - {text}"]
             out.append("")
     if len(out) == 2:
         raise RuntimeError("rotorcas.problem has none of SINGLE, COMPONENTS, ANALYSES: update "
