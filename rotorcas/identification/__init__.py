@@ -4,8 +4,9 @@
 (the static equilibrium and the condensed Fourier periodic orbit of every measured speed) to
 probe readings by weighted least squares in Ipopt, and reports the estimates with standard
 errors, correlations and what the probes cannot separate.  ``rc.synthetic_measurements``
-makes data from the forward model; ``rc.identify.read_measurements`` /
-``write_measurements`` read and write the CSV format (:mod:`rotorcas.identification.data`).
+makes data from the forward model; ``rc.Measurements.read("m.csv")`` and
+``measurements.to_csv(path)`` read and write the CSV format
+(:mod:`rotorcas.identification.data`).
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from .result import Identifiability, Identification
 from .run import run_identify
 from .solve import identify
 
-# rc.identify is the function; its helpers hang on it as rc.identify.read_measurements etc.
+# kept for scripts written when the helpers hung on the function (rc.identify.read_measurements);
+# the documented forms are rc.Measurements.read / .to_csv and rc.synthetic_measurements
 identify.read_measurements = read_measurements  # type: ignore[attr-defined]
 identify.write_measurements = write_measurements  # type: ignore[attr-defined]
 identify.synthetic_measurements = synthetic_measurements  # type: ignore[attr-defined]

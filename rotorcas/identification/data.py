@@ -131,6 +131,12 @@ class Measurements:
                              "(a standard deviation)")
 
     @classmethod
+    def read(cls, path: str | Path) -> Measurements:
+        """The measurements of a CSV file (:func:`read_measurements`; :meth:`to_csv` writes
+        one): ``rc.Measurements.read("m.csv")``."""
+        return read_measurements(path)
+
+    @classmethod
     def from_rows(cls, rows: Iterable[Sequence[object]]) -> Measurements:
         """From rows (speed, x, angle, quantity, harmonic, value, phase, sigma)."""
         rows = [tuple(r) for r in rows]
