@@ -13,7 +13,7 @@ import numpy as np
 from .._schema import INT, LIST, STR, param
 from .._validate import choice, fmt
 from ..errors import ConvergenceError, ModelError
-from ._model import FilmForceModel
+from .force_model import FilmForceModel
 from .journal_bearing import JournalBearing
 from .reynolds import (
     FilmGrid,

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 
 from ..errors import ModelError
-from ._model import FilmForceModel
 from .fit import LoadDeflectionFit
+from .force_model import FilmForceModel
 
 __all__ = ["FittedBearing"]
 

@@ -22,9 +22,9 @@ from .. import _schema
 from .._schema import NUM, STR, param
 from .._validate import choice, finite, fmt, positive
 from ..errors import ModelError
-from ._model import FilmForceModel
 from .fit import LoadDeflectionFit
 from .fitted_bearing import FittedBearing
+from .force_model import FilmForceModel
 from .geometry import Bore, cylindrical_bore, pocket_bore, three_lobe_bore
 
 __all__ = ["KINDS", "JournalBearing"]

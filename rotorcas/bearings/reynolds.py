@@ -67,7 +67,8 @@ import numpy as np
 from ..errors import ModelError
 from .geometry import TWO_PI, Bore
 
-__all__ = ["FilmGrid", "film_grid", "guembel_force_sx", "guembel_pressure_sx", "reynolds_functions"]
+__all__ = ["FilmGrid", "film_grid", "guembel_force_sx", "guembel_pressure_sx", "reynolds_functions",
+           "system_sx"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -277,10 +278,37 @@ def guembel_force_sx(bore: Bore, grid: FilmGrid, radius: float, length: float,
     return _force_from_nodes(columns, weights, grid, scale)
 
 
-def _system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, ydot, zdot,
-               speed):
-    """Sparse M-matrix A and right-hand side f of the discrete film on the half length
-    (unknowns P[i, j], j = 1..n_axial/2, index i * m + j - 1), with A P = f the full film."""
+def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, ydot, zdot,
+              speed):
+    """The discrete film's linear system ``A P = f`` on the half length, as SX expressions.
+
+    The finite-volume scheme of the module notes, before any cavitation: a Swift-Stieber
+    solve (:func:`reynolds_functions`) is the complementarity problem ``P >= 0,
+    A P - f >= 0, P (A P - f) = 0`` on it, and a different film start (``P = 0`` imposed on
+    chosen nodes) is the same system with those rows replaced.
+
+    Parameters
+    ----------
+    bore : Bore
+        The bore geometry (its ``h0`` and arcs).
+    grid : FilmGrid
+        Where the film is sampled; ``n_axial`` is even.
+    radius, length : float
+        Journal radius and bearing length, m.
+    y, z, ydot, zdot, speed : casadi.SX
+        Journal position (m), velocity (m/s) and spin speed (rad/s), symbols or values.
+
+    Returns
+    -------
+    A : casadi.SX
+        ``(n, n)`` sparse, ``n = n_theta * n_axial / 2``: the M-matrix of the negated
+        discrete operator, symmetric positive definite (the mid-plane row is halved).  The
+        unknown ``P[i, j]`` (theta cell ``i``, axial node ``j = 1..n_axial/2`` from the end)
+        has index ``i * n_axial / 2 + j - 1``.
+    f : casadi.SX
+        ``(n, 1)`` right-hand side (wedge and squeeze sources); ``P`` is dimensionless,
+        ``p = (eta R^2 / delta^2) P``.
+    """
     k, h3, src = _coefficients(bore, grid, y, z, ydot, zdot, speed)
     n, m = grid.n_theta, grid.n_axial // 2
     rho = radius**2 * grid.dtheta**2 / (length / grid.n_axial) ** 2
@@ -330,7 +358,7 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     """
     names = ["y", "z", "ydot", "zdot", "speed"]
     sx = [ca.SX.sym(s) for s in names]
-    A_sx, f_sx = _system_sx(bore, grid, radius, length, *sx)
+    A_sx, f_sx = system_sx(bore, grid, radius, length, *sx)
     system = ca.Function("film_system", sx, [A_sx, f_sx], names, ["A", "f"])
     mx = [ca.MX.sym(s) for s in names]
     A, f = system(*mx)

@@ -53,7 +53,7 @@ import numpy as np
 
 from .._validate import choice, finite, fmt
 from ..errors import ModelError
-from ._model import FilmForceModel
+from .force_model import FilmForceModel
 
 __all__ = ["BEYOND", "TabulatedBearing"]
 
@@ -133,7 +133,7 @@ class TabulatedBearing(FilmForceModel):
         object.__setattr__(self, "eps_min", e0)
         choice("beyond", self.beyond, BEYOND)
         if self._table is None:
-            table = self._sample(self.eps_grid, self.alpha_grid)
+            table = self.sample(self.eps_grid, self.alpha_grid)
             if not np.all(np.isfinite(table)):
                 bad = self.eps_grid[~np.all(np.isfinite(table), axis=(1, 2))]
                 raise ModelError(
@@ -163,9 +163,25 @@ class TabulatedBearing(FilmForceModel):
         step = 2 * math.pi / self.n_alpha
         return -math.pi + step * np.arange(-_PAD, self.n_alpha + _PAD + 1)
 
-    def _sample(self, eps: np.ndarray, beta: np.ndarray) -> np.ndarray:
-        """``G[i, j, :]`` = (G_r, G_t) at eps[i], beta[j]: the base force with the journal on
-        +Y at a unit source ``(a, b) = (cos beta, sin beta)``, Omega = 1 rad/s."""
+    def sample(self, eps: np.ndarray, beta: np.ndarray) -> np.ndarray:
+        """The base model's force per unit source on a grid: what the table holds at its nodes.
+
+        Parameters
+        ----------
+        eps : numpy.ndarray
+            Eccentricity ratios, 1-D.
+        beta : numpy.ndarray
+            Source angles, rad, 1-D.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``G[i, j, :] = (G_r, G_t)``, N s, shape ``(eps.size, beta.size, 2)``: the base
+            force with the journal at ``eps[i]`` on +Y under the unit source ``(a, b) =
+            (cos beta[j], sin beta[j])``, Omega = 1 rad/s.  The force at any state is
+            ``s (G_r e_r + G_t e_t)`` with ``s`` the source amplitude there (see
+            :meth:`interpolation_error`, which compares the spline with it).
+        """
         delta = self.clearance
         E, B = np.meshgrid(eps, beta, indexing="ij")
         # y = eps delta, z = 0: b = ydot / delta, a = eps Omega - 2 zdot / delta
@@ -241,7 +257,7 @@ class TabulatedBearing(FilmForceModel):
         (the worst place for an interpolant), over the whole table."""
         eps, beta = self.eps_grid, self.alpha_grid[_PAD : _PAD + self.n_alpha + 1]
         em, bm = 0.5 * (eps[1:] + eps[:-1]), 0.5 * (beta[1:] + beta[:-1])
-        exact = self._sample(em, bm)
+        exact = self.sample(em, bm)
         E, B = np.meshgrid(em, bm, indexing="ij")
         got = self.interpolant(np.vstack([E.ravel(), B.ravel()])).full()
         got = np.stack([got[0].reshape(E.shape), got[1].reshape(E.shape)], axis=-1)

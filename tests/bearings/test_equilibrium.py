@@ -97,7 +97,7 @@ def test_load_continuation_follows_to_the_same_equilibrium():
     brg = rc.ShortBearing("three-lobe-offset", **KW)
     w = np.array([120.0, -900.0])
     eq = brg.equilibrium(w, OMEGA)
-    u, rn, _, status, lam = brg._continuation(np.array([0.3, -0.3]), w, OMEGA, 0)
+    u, rn, _, status, lam = brg.load_continuation(np.array([0.3, -0.3]), w, OMEGA, 0)
     assert status == "converged" and lam == 1.0 and rn < 1e-12
     np.testing.assert_allclose(u * DELTA, [eq.y, eq.z], rtol=0, atol=1e-12 * DELTA)
 

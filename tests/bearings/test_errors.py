@@ -73,7 +73,7 @@ def test_load_the_film_cannot_carry():
 
 def test_convergence_error_carries_solver_and_status(monkeypatch):
     brg = rc.ShortBearing("pocket", **KW)
-    monkeypatch.setattr(rc.bearings._model, "_MAX_ITER", 2)
+    monkeypatch.setattr(rc.bearings.force_model, "MAX_ITER", 2)
     with pytest.raises(rc.ConvergenceError, match=r"solver=newton, status=max_iter") as err:
         brg.equilibrium((0.0, -1312.0), speed=500.0, guess=(0.0, -3e-6))
     assert err.value.solver == "newton" and err.value.status == "max_iter"

@@ -13,7 +13,7 @@ import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
 import rotorcas as rc
-from rotorcas.bearings.reynolds import _system_sx
+from rotorcas.bearings.reynolds import system_sx
 
 R, DELTA, ETA, SPEED = 0.01, 30e-6, 0.03, 500.0
 EPS = 0.6
@@ -172,7 +172,7 @@ def test_raimondi_boyd_attitude_with_their_film_start():
     n, na = 144, 16
     brg = finite(1.0, (n, na), "reynolds")
     sx = [ca.SX.sym(s) for s in ("y", "z", "ydot", "zdot", "speed")]
-    system = ca.Function("s", sx, list(_system_sx(brg.bore, brg.film_grid, R, brg.length, *sx)))
+    system = ca.Function("s", sx, list(system_sx(brg.bore, brg.film_grid, R, brg.length, *sx)))
     m = na // 2
     for eps, _, att_rb in RAIMONDI_BOYD[1.0][::2]:
         # journal direction with h_max (opposite the journal) on cell centre 66 (166.25 deg)

@@ -3,6 +3,7 @@ derivatives, and its use in an analysis."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -37,7 +38,7 @@ def test_table_matches_the_film_anywhere(pair):
         F_fin = fin.function(y, z, yd, zd, SPEED).full().ravel()
         eps_dot = (y * yd + z * zd) / (e * DELTA**2)
         w = SPEED - 2 * (y * zd - z * yd) / (e * DELTA) ** 2
-        scale = math.hypot(e * w, eps_dot) * np.abs(tab._sample(np.array([e]), alphas)).max()
+        scale = math.hypot(e * w, eps_dot) * np.abs(tab.sample(np.array([e]), alphas)).max()
         assert np.linalg.norm(F_tab - F_fin) < 2e-3 * scale
 
 
@@ -85,7 +86,7 @@ def _scale(tab, e, y, z, yd, zd, speed):
     er = np.array([y, z]) / math.hypot(y, z) if e > 0 else np.array([1.0, 0.0])
     v_r, v_t = er @ [yd, zd], np.array([-er[1], er[0]]) @ [yd, zd]
     s = math.hypot(e * speed - 2 * v_t / DELTA, v_r / DELTA)
-    return s * np.abs(tab._sample(np.array([e]), np.linspace(-math.pi, math.pi, 73))).max()
+    return s * np.abs(tab.sample(np.array([e]), np.linspace(-math.pi, math.pi, 73))).max()
 
 
 def test_table_at_the_centre_and_near_it(short_pair):
@@ -141,7 +142,7 @@ def test_beyond_the_table_is_refused_or_exact(short_pair):
         tab.force(y, z, 1e-3, 0.0, SPEED)
     with pytest.raises(rc.ModelError, match="eps_max"):
         tab.coefficients(y, z, SPEED)
-    exact = TabulatedBearing(sb, beyond="base", _table=tab._table)
+    exact = dataclasses.replace(tab, beyond="base")  # the same table, not sampled again
     for e in (0.981, 0.99, 0.999):
         y, z = e * DELTA * math.cos(1.0), e * DELTA * math.sin(1.0)
         np.testing.assert_allclose(exact.force(y, z, 1e-3, 0.0, SPEED),

@@ -18,13 +18,14 @@ from .._validate import finite, positive, vector
 from ..errors import ConvergenceError, FilmOverloadError, ModelError
 from .results import BearingCoefficients, Equilibrium, QuadraticStiffness, bar_transform
 
-__all__ = ["FilmForceModel"]
+__all__ = ["MAX_ITER", "FilmForceModel"]
 
 _INPUTS = ["y", "z", "ydot", "zdot", "speed"]
 
 # Newton settings: residual relative to |load|; fraction-to-boundary of the reference circle
 _TOL = 1e-12
-_MAX_ITER = 100
+#: Newton iterations of one static solve (each stage of the load continuation has as many)
+MAX_ITER = 100
 _TAU = 0.99
 _ARMIJO = 1e-4
 _MAX_HALVINGS = 40
@@ -158,7 +159,7 @@ class FilmForceModel:
         if rn > _TOL and guess is None:
             # Ramp the load up from a small fraction, each stage starting from the previous
             # equilibrium: slower, but it follows the branch a slowly applied load follows.
-            u, rn, it, status, lam = self._continuation(u0, w, speed, it)
+            u, rn, it, status, lam = self.load_continuation(u0, w, speed, it)
             if status == "continuation_stalled" and lam > 0.0:
                 # the branch turns back (a fold of the load curve) before eps_max
                 raise ModelError(
@@ -214,7 +215,7 @@ class FilmForceModel:
 
         r, J = residual(u)
         rn = float(np.linalg.norm(r))
-        for it in range(_MAX_ITER):
+        for it in range(MAX_ITER):
             if rn <= _TOL:
                 return u, rn, it, "converged"
             # the 2x2 step by Cramer's rule (a general solve costs more than the film call, and
@@ -237,14 +238,44 @@ class FilmForceModel:
             else:
                 return u, rn, it, "line_search"
             u, r, J, rn = u + alpha * d, r_new, J_new, rn_new
-        return u, rn, _MAX_ITER, "converged" if rn <= _TOL else "max_iter"
+        return u, rn, MAX_ITER, "converged" if rn <= _TOL else "max_iter"
 
-    def _continuation(self, u0, w, speed, spent):
-        """Load continuation ``lam w``, lam -> 1, step doubling on success, halving on failure.
+    def load_continuation(self, u0: np.ndarray, w: np.ndarray, speed: float, spent: int = 0
+                          ) -> tuple[np.ndarray, float, int, str, float]:
+        """Static equilibrium under ``w`` by load continuation: :meth:`equilibrium`'s
+        fallback when its cold-start Newton solve fails.
 
-        Returns ``(u, |r|, iterations, status, lam)``, lam the largest fraction of the load
-        solved.  Stops as soon as an accepted stage lies beyond ``eps_max``: the full load
+        Solves under ``lam w`` for lam from 0.05 up to 1, each stage a damped Newton solve
+        (as :meth:`equilibrium`'s) from the previous stage's equilibrium; the step in lam
+        doubles (up to 0.5) after a stage converges and halves after one fails, down to
+        1e-4.  It stops as soon as an accepted stage lies beyond ``eps_max``: the full load
         would too.
+
+        Parameters
+        ----------
+        u0 : numpy.ndarray
+            Start of the first stage, ``(y, z) / clearance``, inside the bore.
+        w : numpy.ndarray
+            The external load on the journal ``(W_Y, W_Z)``, N, nonzero.
+        speed : float
+            Spin speed, rad/s, > 0.
+        spent : int
+            Newton iterations already spent (added to the count returned).
+
+        Returns
+        -------
+        u : numpy.ndarray
+            The last accepted stage's position ``(y, z) / clearance``.
+        residual : float
+            Its Newton residual relative to ``|w|`` (<= 1e-12) when ``status`` is
+            "converged", else inf.
+        iterations : int
+            ``spent`` plus the Newton iterations of every stage.
+        status : str
+            "converged" (lam reached 1), "beyond_eps_max" (a stage beyond ``eps_max``) or
+            "continuation_stalled" (the step in lam fell below 1e-4).
+        lam : float
+            The largest fraction of the load solved (0 if not even the first stage was).
         """
         lam, step, u, total = 0.0, 0.05, u0, spent
         while step > 1e-4:
