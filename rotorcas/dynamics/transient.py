@@ -25,7 +25,8 @@ from .spectrum import harmonic_change, period_multiple
 from .stepping import Progress, run_chunks
 from .system import DynamicSystem, dynamic_system
 
-__all__ = ["LINEAR_START_FRACTION", "METHODS", "integrate", "simulate", "station_signals"]
+__all__ = ["LINEAR_START_FRACTION", "METHODS", "integrate", "refuse_non_finite", "simulate",
+           "station_signals"]
 
 _log = logging.getLogger(__name__)
 
@@ -83,9 +84,29 @@ def _initial_state(system: DynamicSystem, x0: Any
     return arr[:n].copy(), arr[n:].copy(), {"x0": "given"}
 
 
-def _check_finite(X: np.ndarray, t: np.ndarray, method: str, system: DynamicSystem) -> None:
-    """ConvergenceError naming the time, the bearing and the eccentricity it had reached
-    when the states turn non-finite."""
+def refuse_non_finite(X: np.ndarray, t: np.ndarray, method: str, system: DynamicSystem
+                      ) -> None:
+    """Refuse a transient whose states turned non-finite, saying when and where.
+
+    Parameters
+    ----------
+    X : numpy.ndarray
+        ``(n_t, n_states)`` states of the transient, displacements first (``system.n``).
+    t : numpy.ndarray
+        ``(n_t,)`` times, s.
+    method : str
+        The integrator's name, for the message and the error's ``solver``.
+    system : DynamicSystem
+        The system integrated (its journals name the bearings).
+
+    Raises
+    ------
+    ConvergenceError
+        Some state is not finite: the message names the first such time and, at the last
+        finite state before it, every journal's bearing and eccentricity
+        (``DynamicSystem.journal_report``); ``solver=method``, ``status="non-finite
+        state"``.
+    """
     bad = ~np.all(np.isfinite(X), axis=1)
     if not np.any(bad):
         return
@@ -261,7 +282,7 @@ def integrate(
         consts = rk4_constants(system, dt)
         X, _, completed = run_chunks(rk4_step(system), np.concatenate([q0, v0]), t, consts,
                                      chunk, progress)
-        _check_finite(X, t, "rk4", system)
+        refuse_non_finite(X, t, "rk4", system)
         q, qd = X[:, :n], X[:, n:]
     else:
         X, completed, stats = sundials(system, method, np.concatenate([q0, v0]), t, rtol, atol,
@@ -309,7 +330,7 @@ def _newmark(system: DynamicSystem, q0: np.ndarray, v0: np.ndarray, t: np.ndarra
         run = newmark_compiled(system, dt, newton_iterations, x_start, t, chunk, progress)
         stats["newmark"] = "compiled"
     X = run.X
-    _check_finite(X, t, "newmark", system)
+    refuse_non_finite(X, t, "newmark", system)
     iterations = None
     if system.E.size and run.iterations.size:
         iterations = run.iterations

@@ -10,7 +10,7 @@ import pytest
 
 import rotorcas as rc
 from rotorcas.dynamics import LINEAR_START_FRACTION, dynamic_system, integrate
-from rotorcas.dynamics.transient import _check_finite
+from rotorcas.dynamics.transient import refuse_non_finite
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 C = 30e-6  # both problems' clearance
@@ -41,7 +41,7 @@ def test_a_non_finite_state_names_the_bearing_and_the_eccentricity():
     X[3, j] = 25e-6
     X[4, j] = np.nan
     with pytest.raises(rc.ConvergenceError, match=r"non-finite state at t=0\.0002 s") as err:
-        _check_finite(X, t, "newmark", system)
+        refuse_non_finite(X, t, "newmark", system)
     u0 = system.equilibrium.bearings[1]
     eps = np.hypot(u0.y + 25e-6, u0.z) / C
     assert f"bearing at x=0.8 m is at eccentricity {eps:.4g}" in str(err.value)

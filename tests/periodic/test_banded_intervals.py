@@ -29,9 +29,11 @@ def _rel(a, b):
 
 def _shift_condition(system, period, scheme):
     """Largest 2-norm condition number of S(s) over the scheme's shifts."""
-    from rotorcas.periodic.scheme import _butcher_eig
+    from rotorcas.periodic.scheme import butcher
 
-    lam = _butcher_eig(scheme.degree, scheme.points)[0]
+    # the eigenvalues of the collocation matrix a (the banded maps' shifts), as LAPACK's
+    # eigendecomposition gives them to the scheme
+    lam = np.linalg.eig(butcher(scheme.degree, scheme.points)[1])[0]
     h = period / scheme.intervals
     return max(np.linalg.cond(system.M + s * system.D + s * s * system.K) for s in h * lam)
 
