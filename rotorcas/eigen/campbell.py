@@ -28,7 +28,8 @@ from .modes import (
 )
 from .refine import refine_root
 
-__all__ = ["Campbell", "CampbellPresenter", "CriticalSpeed", "InstabilityOnset", "campbell"]
+__all__ = ["Campbell", "CampbellPresenter", "CriticalSpeed", "InstabilityOnset", "campbell",
+           "trace_campbell"]
 
 
 @dataclass(frozen=True)
@@ -138,16 +139,38 @@ def campbell(
     for s in speeds:
         nonnegative("campbell speed", s)
     order = finite("order", order)
-    return _campbell(rotor, speeds, n_modes, order, refine=True)
+    return trace_campbell(rotor, speeds, n_modes, order, refine=True)
 
 
-def _campbell(rotor: Rotor, speeds: np.ndarray, n_modes: int, order: float,
-              refine: bool, stats: dict[str, int] | None = None) -> Campbell:
-    """:func:`campbell` on validated speeds (rad/s).  ``refine=False``: locate the crossings
-    between grid speeds with a full decomposition at every speed the root finder visits
-    (the reference the root refinement by inverse iteration is tested against).  ``stats``
-    receives how many roots between grid speeds were found by inverse iteration
-    ("iterated") and how many by the full decomposition after all ("fallbacks")."""
+def trace_campbell(rotor: Rotor, speeds: np.ndarray, n_modes: int, order: float,
+                   refine: bool, stats: dict[str, int] | None = None) -> Campbell:
+    """:func:`campbell` on validated speeds, choosing how roots between them are found.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor.
+    speeds : numpy.ndarray
+        At least 2 increasing speeds, rad/s, >= 0 (not checked here).
+    n_modes : int
+        Branches tracked.
+    order : float
+        The excitation order of the critical speeds (finite, not checked here).
+    refine : bool
+        True (what :func:`campbell` does): a root between grid speeds by inverse iteration
+        from the branch's known roots, the full decomposition only where that is refused.
+        False: the full decomposition at every speed the root finder visits (the reference
+        the inverse iteration is tested against).
+    stats : dict, optional
+        Receives ``"iterated"``, the roots between grid speeds found by inverse iteration,
+        and ``"fallbacks"``, those found by the full decomposition after all (both 0 with
+        ``refine=False``).
+
+    Returns
+    -------
+    Campbell
+        The diagram; its grid (frequencies, damping, whirl) does not depend on ``refine``.
+    """
     pool = 2 * n_modes + 4
     freqs, zetas, ratios, logdec, stable, lams, vecs = [], [], [], [], [], [], []
     prev = None

@@ -22,7 +22,7 @@ from ..model.rotor import Rotor
 from ..results import Presenter, Result, register_presenter
 from .certify import faster_roots_cannot_grow
 from .refine import bandwidth
-from .roots import _inverse, _oscillatory, _solve_all, _solve_sparse
+from .roots import inverse_form, oscillatory, solve_all, solve_sparse
 
 __all__ = ["STABILITY_TOL", "Modes", "ModesPresenter", "linear_system", "lowest_modes", "modal",
            "rigid_body_count"]
@@ -258,11 +258,11 @@ def lowest_modes(rotor: Rotor, speed: float, n_modes: int) -> Modes:
     model, Mr, Dr, Kr, T = linear_system(rotor, speed, equilibrium)
     inverse = None
     if Mr.shape[0] < SPARSE_FROM and _rigid_body_count(model, equilibrium) == 0:
-        inverse = _inverse(Mr, Dr, Kr)
+        inverse = inverse_form(Mr, Dr, Kr)
     if inverse is None:
         return _modal_vectors(rotor, speed, equilibrium, n_modes, SPARSE_FROM,
                               verdict=False)[0]
-    lam, vec = _oscillatory(inverse[0], inverse[1])
+    lam, vec = oscillatory(inverse[0], inverse[1])
     lam, vec = lam[:n_modes], vec[:, :n_modes]
     return _modes(model, speed, lam, np.asarray(T @ vec).T)
 
@@ -287,7 +287,7 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
                    ) -> tuple[Modes, np.ndarray]:
     """:func:`modal`'s modes and their vectors in the reduced coordinates (columns);
     ``verdict=False``: on the Arnoldi path no stability proof (``stable`` None);
-    ``spare_pairs``: see :func:`~rotorcas.eigen.roots._solve_sparse`."""
+    ``spare_pairs``: see :func:`~rotorcas.eigen.roots.solve_sparse`."""
     model = rotor.model if isinstance(rotor, Rotor) else rotor
     if model.bearings and equilibrium is None:
         if not isinstance(rotor, Rotor):
@@ -300,7 +300,7 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
     found = bounds = judged = None
     n = Mr.shape[0]
     if n_modes is not None and n >= sparse_from and 4 * n_modes < n and n_rigid == 0:
-        found = _solve_sparse(Mr, Dr, Kr, n_modes, spare_pairs)
+        found = solve_sparse(Mr, Dr, Kr, n_modes, spare_pairs)
         if found is not None and verdict:
             judged = _arnoldi_verdict(Mr, Dr, Kr, found[2], found[3], n_modes,
                                       linear_band(model))
@@ -308,8 +308,8 @@ def _modal_vectors(rotor: Rotor, speed: float, equilibrium: Any, n_modes: int | 
         lam, vec, _, _ = found
         everything = None
     else:
-        everything, vec_all, bounds = _solve_all(Mr, Dr, Kr, n_rigid, n_modes)
-        lam, vec = _oscillatory(everything, vec_all)
+        everything, vec_all, bounds = solve_all(Mr, Dr, Kr, n_rigid, n_modes)
+        lam, vec = oscillatory(everything, vec_all)
     if n_modes is not None:
         lam, vec = lam[:n_modes], vec[:, :n_modes]
     shapes = np.asarray(T @ vec).T
@@ -327,7 +327,7 @@ def _arnoldi_verdict(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, near: np.nd
         ask *= 2
         if verdict is not None or 4 * ask >= Mr.shape[0]:
             break
-        more = _solve_sparse(Mr, Dr, Kr, ask, spare_pairs=1)
+        more = solve_sparse(Mr, Dr, Kr, ask, spare_pairs=1)
         if more is None:
             break
         verdict = _lowest_verdict(Mr, Dr, Kr, more[2], more[3], band)

@@ -1,6 +1,12 @@
 """Every root of the reduced quadratic eigenproblem ``det(lambda^2 M + lambda D + K) = 0``
 with a round-off bound on each (the direct and the inverse first-order forms, merged), and
-the lowest roots by shift-invert Arnoldi: the solvers behind :func:`rotorcas.modal`."""
+the lowest roots by shift-invert Arnoldi: the solvers behind :func:`rotorcas.modal`.
+
+Every function takes the reduced matrices ``Mr``, ``Dr``, ``Kr`` (n x n, real) of
+``M q'' + D q' + K q = 0`` and gives roots as a triple ``(lam, vec, bound)``: the roots
+lambda (1/s, complex, 2n of them or fewer), their vectors q (n x count, columns; NaN where
+not computed) and an absolute bound on each root's round-off error (1/s).
+"""
 
 from __future__ import annotations
 
@@ -19,8 +25,12 @@ _ROUNDOFF = 100 * np.finfo(float).eps
 
 _Roots = tuple[np.ndarray, np.ndarray, np.ndarray]
 
+__all__ = ["DENSE_OPERATOR_UP_TO", "VALUES_FROM", "direct_form", "first_order_matrix",
+           "inverse_everywhere", "inverse_form", "merge_forms", "oscillatory", "solve_all",
+           "solve_sparse", "surely_inverse_only"]
 
-def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
+
+def solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
                need: int | None = None) -> _Roots:
     """Every root lambda of det(lambda^2 M + lambda D + K) = 0, its vector and a bound on its
     round-off error (absolute, 1/s), less the 2 n_rigid roots of the rigid-body modes.
@@ -43,33 +53,56 @@ def _solve_all(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_rigid: int,
     those roots come from it after all; from :data:`VALUES_FROM` DOFs the inverse form too
     is solved for its eigenvalues alone and the needed vectors found by inverse iteration
     (:func:`_values_then_vectors`).
+
+    Parameters
+    ----------
+    Mr, Dr, Kr : numpy.ndarray
+        The reduced mass, damping (with gyroscopic) and stiffness matrices, n x n.
+    n_rigid : int
+        Rigid-body modes of the model (K singular): their 2 n_rigid roots nearest zero are
+        dropped.
+    need : int, optional
+        How many of the lowest oscillatory roots need vectors (default: all do).
+
+    Returns
+    -------
+    lam, vec, bound : numpy.ndarray
+        The roots (2n less 2 n_rigid, fewer for massless coordinates), their vectors (n x
+        count; NaN columns for roots beyond ``need`` that did not get one) and their
+        round-off bounds, in :func:`merge_forms`'s order.
+
+    Raises
+    ------
+    ModelError
+        The mass matrix is singular and the rotor has a rigid-body mode (neither form
+        exists).
     """
     symmetric = not np.any(Dr) and np.allclose(Kr, Kr.T, rtol=0, atol=1e-14 * np.abs(Kr).max())
     if symmetric:
         direct = _direct_symmetric(Mr, Kr)
-        inverse = None if n_rigid else _inverse_symmetric(Mr, Kr) or _inverse(Mr, Dr, Kr)
+        inverse = None if n_rigid else _inverse_symmetric(Mr, Kr) or inverse_form(Mr, Dr, Kr)
     else:
         if need is not None and not n_rigid and Mr.shape[0] >= VALUES_FROM:
             found = _values_then_vectors(Mr, Dr, Kr, need)
             if found is not None:
                 return found
-        inverse = None if n_rigid else _inverse(Mr, Dr, Kr)
-        if inverse is not None and _surely_inverse_only(Mr, Dr, Kr, inverse):
+        inverse = None if n_rigid else inverse_form(Mr, Dr, Kr)
+        if inverse is not None and surely_inverse_only(Mr, Dr, Kr, inverse):
             return _sorted(inverse)
-        first = _first_order(Mr, Dr, Kr)
-        if inverse is not None and (first is None or _inverse_everywhere(inverse, *first)):
+        first = first_order_matrix(Mr, Dr, Kr)
+        if inverse is not None and (first is None or inverse_everywhere(inverse, *first)):
             # the direct form would contribute no root to the merge: skip its decomposition
-            return _merge(None, inverse) if first is None else _sorted(inverse)
+            return merge_forms(None, inverse) if first is None else _sorted(inverse)
         if need is not None and first is not None and inverse is not None:
-            roots = _merge(_direct(Mr, Dr, Kr, vectors=False, first=first), inverse)
-            _, vec = _oscillatory(roots[0], roots[1])
+            roots = merge_forms(direct_form(Mr, Dr, Kr, vectors=False, first=first), inverse)
+            _, vec = oscillatory(roots[0], roots[1])
             if np.all(np.isfinite(vec[:, :need])):
                 return roots
-        direct = _direct(Mr, Dr, Kr, first=first) if first is not None else None
+        direct = direct_form(Mr, Dr, Kr, first=first) if first is not None else None
     if direct is not None and n_rigid:
         keep = np.argsort(np.abs(direct[0]), kind="stable")[2 * n_rigid :]
         direct = (direct[0][keep], direct[1][:, keep], direct[2][keep])
-    return _merge(direct, inverse)
+    return merge_forms(direct, inverse)
 
 
 #: from this many reduced DOFs ``modal(..., n_modes=k)`` decomposes the inverse form for its
@@ -80,12 +113,12 @@ VALUES_FROM = 48
 
 def _values_then_vectors(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, need: int
                          ) -> _Roots | None:
-    """The roots of :func:`_solve_all` when the inverse form gives them all, from its
+    """The roots of :func:`solve_all` when the inverse form gives them all, from its
     eigenvalues alone, with the vectors of the lowest ``need`` oscillatory roots by inverse
     iteration on the quadratic problem (NaN for the others); None otherwise (a root from the
     direct form, or a cluster among the needed roots): the caller then decomposes in full."""
-    inverse = _inverse(Mr, Dr, Kr, vectors=False)
-    if inverse is None or not _surely_inverse_only(Mr, Dr, Kr, inverse):
+    inverse = inverse_form(Mr, Dr, Kr, vectors=False)
+    if inverse is None or not surely_inverse_only(Mr, Dr, Kr, inverse):
         return None
     lam, vec, bound = _sorted(inverse)
     osc = np.flatnonzero((lam.imag > 0) & (lam.imag > 1e-3 * np.abs(lam)))
@@ -97,21 +130,50 @@ def _values_then_vectors(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, need: i
     return lam, vec, bound
 
 
-def _inverse_everywhere(inverse: _Roots, A: np.ndarray, bound: float) -> bool:
-    """True when :func:`_merge` would take every root from the inverse form: all 2n roots
-    are there and each one's bound is below the direct form's (one number, ``bound``, known
-    from the norm of A before any decomposition)."""
+def inverse_everywhere(inverse: _Roots, A: np.ndarray, bound: float) -> bool:
+    """Whether :func:`merge_forms` would take every root from the inverse form.
+
+    Parameters
+    ----------
+    inverse : tuple of numpy.ndarray
+        The inverse form's roots (:func:`inverse_form`).
+    A : numpy.ndarray
+        The direct first-order matrix (:func:`first_order_matrix`), 2n x 2n.
+    bound : float
+        The direct form's round-off bound, one number for all its roots (known from the
+        norm of A before any decomposition).
+
+    Returns
+    -------
+    bool
+        True when all 2n roots are in ``inverse`` and each one's bound is below ``bound``.
+    """
     return bool(inverse[0].size == A.shape[0] and np.all(inverse[2] < bound))
 
 
-def _surely_inverse_only(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, inverse: _Roots
+def surely_inverse_only(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, inverse: _Roots
                          ) -> bool:
-    """A sufficient test for :func:`_inverse_everywhere` without building A: its bound is
-    _ROUNDOFF ||A||_1, and ||A||_1 is at least the 1-norm of any of its columns, so a few
-    columns of M^-1 K and M^-1 D (the largest, were M diagonal) give a lower bound L.
-    True only when M is invertible, all 2n roots are there and every root's bound is below
-    _ROUNDOFF L / 2: the exact test would then say True too (the factor 2 covers
-    any rounding of the column sums), so the roots are the same to the bit."""
+    """A sufficient test for :func:`inverse_everywhere` without building A.
+
+    The direct form's bound is _ROUNDOFF ||A||_1, and ||A||_1 is at least the 1-norm of any
+    of its columns, so a few columns of M^-1 K and M^-1 D (the largest, were M diagonal)
+    give a lower bound L.
+
+    Parameters
+    ----------
+    Mr, Dr, Kr : numpy.ndarray
+        The reduced matrices, n x n.
+    inverse : tuple of numpy.ndarray
+        Their inverse form's roots (:func:`inverse_form`).
+
+    Returns
+    -------
+    bool
+        True only when M is invertible, all 2n roots are in ``inverse`` and every root's
+        bound is below _ROUNDOFF L / 2: :func:`inverse_everywhere` would then say True too
+        (the factor 2 covers any rounding of the column sums), so the inverse form alone
+        gives the merged roots to the bit.  False says nothing.
+    """
     n = Mr.shape[0]
     if inverse[0].size != 2 * n:
         return False
@@ -132,13 +194,33 @@ def _surely_inverse_only(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, inverse
 
 
 def _sorted(roots: _Roots) -> _Roots:
-    """The roots in the order :func:`_merge` gives the inverse form's (ascending |lambda|)."""
+    """The roots in the order :func:`merge_forms` gives the inverse form's (ascending |lambda|)."""
     order = np.argsort(np.abs(roots[0]), kind="stable")
     return roots[0][order], roots[1][:, order], roots[2][order]
 
 
-def _merge(direct: _Roots | None, inverse: _Roots | None) -> _Roots:
-    """Each root from the form whose bound is the smaller there (see :func:`_solve_all`)."""
+def merge_forms(direct: _Roots | None, inverse: _Roots | None) -> _Roots:
+    """Each root from the form whose bound is the smaller there (see :func:`solve_all`).
+
+    Parameters
+    ----------
+    direct, inverse : tuple of numpy.ndarray or None
+        The roots of the direct form (:func:`direct_form`) and of the inverse form
+        (:func:`inverse_form`), None where that form does not exist.
+
+    Returns
+    -------
+    lam, vec, bound : numpy.ndarray
+        As many roots as the direct form has: the slow ones from the inverse form while its
+        bound (against the direct form's, interpolated in |lambda|) is the smaller,
+        ascending in |lambda|, then the direct form's largest; the one form given, as it
+        is, when the other is None.
+
+    Raises
+    ------
+    ModelError
+        Both are None (a singular mass matrix and a rigid-body mode).
+    """
     if direct is None and inverse is None:
         raise ModelError("the mass matrix is singular and the rotor has a rigid-body mode: "
                          "every DOF needs mass or inertia, or the rotor supports")
@@ -189,10 +271,21 @@ def _inverse_symmetric(Mr: np.ndarray, Kr: np.ndarray) -> _Roots | None:
     return _pairs(w2, phi[:, ok], e * w2**2)
 
 
-def _first_order(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray
+def first_order_matrix(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray
                  ) -> tuple[np.ndarray, float] | None:
-    """The direct first-order matrix A = [[0, I], [-M^-1 K, -M^-1 D]] and the round-off
-    bound of its eigenvalues (absolute, 1/s), or None when M is singular."""
+    """The direct first-order matrix and the round-off bound of its eigenvalues.
+
+    Parameters
+    ----------
+    Mr, Dr, Kr : numpy.ndarray
+        The reduced matrices, n x n.
+
+    Returns
+    -------
+    tuple or None
+        ``(A, bound)``: A = [[0, I], [-M^-1 K, -M^-1 D]] (2n x 2n) and _ROUNDOFF ||A||_1,
+        the absolute bound (1/s) of each of its eigenvalues; None when M is singular.
+    """
     n = Mr.shape[0]
     try:
         lu = sla.lu_factor(Mr, check_finite=True)
@@ -205,11 +298,29 @@ def _first_order(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray
     return A, _ROUNDOFF * float(np.abs(A).sum(axis=0).max())
 
 
-def _direct(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True,
+def direct_form(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True,
             first: tuple[np.ndarray, float] | None = None) -> _Roots | None:
-    """The roots of the direct form (``first``: its matrix and bound when already built)."""
+    """The roots of the direct form: the eigenvalues of A (:func:`first_order_matrix`).
+
+    Accurate to ~ eps ||A|| in absolute terms: the stiff modes.
+
+    Parameters
+    ----------
+    Mr, Dr, Kr : numpy.ndarray
+        The reduced matrices, n x n.
+    vectors : bool
+        Compute the vectors (False: eigenvalues alone, NaN vectors, a fraction of the cost).
+    first : tuple, optional
+        ``(A, bound)`` when already built.
+
+    Returns
+    -------
+    tuple of numpy.ndarray or None
+        ``(lam, vec, bound)``: 2n roots in LAPACK's order, their q halves and one bound for
+        all; None when M is singular.
+    """
     n = Mr.shape[0]
-    first = first or _first_order(Mr, Dr, Kr)
+    first = first or first_order_matrix(Mr, Dr, Kr)
     if first is None:
         return None
     A, bound = first
@@ -220,11 +331,27 @@ def _direct(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True
     return lam, vec[:n], np.full(lam.size, bound)
 
 
-def _inverse(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True
+def inverse_form(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = True
              ) -> _Roots | None:
-    """mu = 1/lambda, the eigenvalues of A^-1 = [[-K^-1 D, -K^-1 M], [I, 0]]; mu is accurate
-    to ~ eps ||A^-1|| and lambda to that times |lambda|^2.  ``vectors=False``: eigenvalues
-    alone (NaN vectors)."""
+    """The roots of the inverse form: mu = 1/lambda, the eigenvalues of A^-1.
+
+    A^-1 = [[-K^-1 D, -K^-1 M], [I, 0]]; mu is accurate to ~ eps ||A^-1||, so lambda to that
+    times |lambda|^2: the slow modes, whatever the stiffest part of the model.
+
+    Parameters
+    ----------
+    Mr, Dr, Kr : numpy.ndarray
+        The reduced matrices, n x n.
+    vectors : bool
+        Compute the vectors (False: eigenvalues alone, NaN vectors).
+
+    Returns
+    -------
+    tuple of numpy.ndarray or None
+        ``(lam, vec, bound)`` in LAPACK's order, less the infinite roots of massless
+        coordinates (mu = 0), with bound _ROUNDOFF ||A^-1||_1 |lambda|^2; None when K is
+        singular or its factorisation is not finite.
+    """
     n = Mr.shape[0]
     try:
         lu = sla.lu_factor(Kr)
@@ -245,10 +372,25 @@ def _inverse(Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, vectors: bool = Tru
     return lam, vec[n:, ok], e_mu * np.abs(lam) ** 2
 
 
-def _oscillatory(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Keep one root of each oscillatory pair (Im > 0), dropping overdamped roots: real ones
-    and pairs that gyroscopic coupling splits by a tiny Im (Im < 1e-3 |lambda|).  The test is
-    relative to each root itself, so a slow whirl survives next to a stiff light part."""
+def oscillatory(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The oscillatory roots: one of each pair (Im > 0), ascending in Im.
+
+    Overdamped roots are dropped: real ones and pairs that gyroscopic coupling splits by a
+    tiny Im (Im < 1e-3 |lambda|).  The test is relative to each root itself, so a slow whirl
+    survives next to a stiff light part.
+
+    Parameters
+    ----------
+    lam : numpy.ndarray
+        Roots, 1/s.
+    vec : numpy.ndarray
+        Their vectors, one column each.
+
+    Returns
+    -------
+    lam, vec : numpy.ndarray
+        The kept roots, ascending in Im (the damped natural frequency), and their columns.
+    """
     keep = (lam.imag > 0) & (lam.imag > 1e-3 * np.abs(lam))
     lam, vec = lam[keep], vec[:, keep]
     order = np.argsort(lam.imag)
@@ -317,7 +459,7 @@ def _inverse_norm_bound(lu: spla.SuperLU) -> float:
 DENSE_OPERATOR_UP_TO = 128
 
 
-def _solve_sparse(
+def solve_sparse(
     Mr: np.ndarray, Dr: np.ndarray, Kr: np.ndarray, n_modes: int, spare_pairs: int = 4
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
     """The lowest modes by Arnoldi on the inverse first-order form (the largest mu = 1/lambda
@@ -333,7 +475,7 @@ def _solve_sparse(
     :func:`rotorcas.modal`; the Campbell grid, whose pool already holds twice the tracked
     modes, asks 1: ARPACK's cost grows fast with the roots asked).
 
-    The bound of a root is that of the inverse form (:func:`_inverse`): eps ||A^-1|| in mu,
+    The bound of a root is that of the inverse form (:func:`inverse_form`): eps ||A^-1|| in mu,
     eps ||A^-1|| |lambda|^2 in lambda, with ||A^-1||_1 exact for the dense operator and
     bounded by ||K^-1||_1 (estimated) times the norms of D and M otherwise, plus ARPACK's
     tolerance.  On a nearly free rotor (soft supports: a tiny slowest root, a large
@@ -343,6 +485,23 @@ def _solve_sparse(
     The state is [q, lambda q / w0] with w0 ~ the slowest |lambda| (the Rayleigh quotient of
     K's deflection under M's inertia load): unscaled, the q half of a slow mode's Krylov
     vectors is ~1/|lambda| of the other and its roots lose ~3 digits (1e-9 instead of 1e-12).
+
+    Parameters
+    ----------
+    Mr, Dr, Kr : numpy.ndarray
+        The reduced matrices, n x n.
+    n_modes : int
+        Oscillatory modes wanted.
+    spare_pairs : int
+        Pairs of roots asked beyond them (see above).
+
+    Returns
+    -------
+    tuple of numpy.ndarray or None
+        ``(lam, vec, found, bound)``: the oscillatory roots (at least ``n_modes``, ascending
+        in Im) and their vectors, every root found and the bound of each of those; None when
+        K cannot be factorised, ARPACK fails, too few oscillatory roots are found, or a
+        root's backward error exceeds _BACKWARD_TOL (the caller then decomposes in full).
     """
     n = Mr.shape[0]
     try:
@@ -389,7 +548,7 @@ def _solve_sparse(
             return None
         ok = np.abs(mu) > 0
         found = 1.0 / mu[ok]
-        lam, vec = _oscillatory(found, vecs[n:, ok])
+        lam, vec = oscillatory(found, vecs[n:, ok])
         if lam.size >= n_modes:
             if _backward_error(Mr, Dr, Kr, found, vecs[:n, ok]) > _BACKWARD_TOL:
                 return None  # Arnoldi's roots are not roots of the model: decompose in full

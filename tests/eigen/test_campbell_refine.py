@@ -1,6 +1,7 @@
 """Crossings between Campbell grid speeds by inverse iteration on the quadratic problem agree
 with the full decomposition at every speed the root finder visits (the method it replaces,
-kept as ``_campbell(..., refine=False)``), and the iteration refuses roots it cannot resolve.
+kept as ``trace_campbell(..., refine=False)``), and the iteration refuses roots it cannot
+resolve.
 """
 
 from pathlib import Path
@@ -10,7 +11,7 @@ import pytest
 
 import rotorcas as rc
 from rotorcas.eigen import roots as rt
-from rotorcas.eigen.campbell import _campbell
+from rotorcas.eigen.campbell import trace_campbell
 from rotorcas.eigen.modes import linear_system
 from rotorcas.eigen.refine import bandwidth, refine_root
 
@@ -42,8 +43,8 @@ CASES = list(_cases())
 def test_crossings_agree_with_a_full_decomposition_at_every_speed(name, make, speeds,
                                                                    n_modes, iterated, helpers):
     stats: dict = {}
-    got = _campbell(make(helpers), speeds, n_modes, 1.0, refine=True, stats=stats)
-    ref = _campbell(make(helpers), speeds, n_modes, 1.0, refine=False)
+    got = trace_campbell(make(helpers), speeds, n_modes, 1.0, refine=True, stats=stats)
+    ref = trace_campbell(make(helpers), speeds, n_modes, 1.0, refine=False)
     if iterated:
         assert stats["iterated"] > 0 and stats["fallbacks"] == 0, stats
     else:
@@ -73,9 +74,9 @@ def test_inverse_iteration_converges_to_the_inverse_form_roots(n_elements, speed
     benchmark rotor, against the full decomposition of the inverse first-order form."""
     rotor = helpers.rotorcas_rotor(helpers.spec(n_elements))
     _, M, D, K, _ = linear_system(rotor, speed - 20.0)
-    lam0, v0 = rt._oscillatory(*rt._inverse(M, D, K)[:2])
+    lam0, v0 = rt.oscillatory(*rt.inverse_form(M, D, K)[:2])
     _, M, D, K, _ = linear_system(rotor, speed)
-    lam, vec = rt._oscillatory(*rt._inverse(M, D, K)[:2])
+    lam, vec = rt.oscillatory(*rt.inverse_form(M, D, K)[:2])
     band = bandwidth(M, D, K)
     assert band == 7  # the shaft line's elements: banded factorisations
     for k in range(12):
@@ -93,6 +94,6 @@ def test_inverse_iteration_refuses_the_unresolved_slow_whirl_beside_a_stiff_part
     residual)."""
     for q in (1e5, 3e4):
         _, M, D, K, _ = linear_system(helpers.cross_coupled(q, True), 0.0)
-        lam, vec = rt._oscillatory(*rt._inverse(M, D, K)[:2])
+        lam, vec = rt.oscillatory(*rt.inverse_form(M, D, K)[:2])
         for k in range(2):
             assert refine_root(M, D, K, lam[k] * (1 + 1e-6), vec[:, k]) is None

@@ -12,7 +12,7 @@ import rotorcas as rc
 import rotorcas.eigen.campbell as cb
 from rotorcas.eigen.certify import circulatory_bound, faster_roots_cannot_grow
 from rotorcas.eigen.modes import STABILITY_TOL, linear_band, linear_system
-from rotorcas.eigen.roots import _solve_all
+from rotorcas.eigen.roots import solve_all
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -107,7 +107,7 @@ def test_never_a_proof_for_a_growing_root_on_random_rotors(unstable_high):
     proofs = refused_growth = 0
     for _ in range(200):
         M, D, K = random_rotor(rng, unstable_high=unstable_high)
-        lam = _solve_all(M, D, K, 0)[0]
+        lam = solve_all(M, D, K, 0)[0]
         mag = np.abs(lam)
         for R in np.geomspace(mag.min(), mag.max(), 5):
             beyond = lam[mag >= R]
@@ -133,7 +133,7 @@ def test_the_proof_holds_on_the_shipped_problems_beyond_the_campbell_pool(name):
     rotor = rc.load_problem(ROOT / "problems" / name).rotor
     for speed in (300.0, 1000.0):
         model, M, D, K, _ = linear_system(rotor, speed)
-        lam = _solve_all(M, D, K, 0)[0]
+        lam = solve_all(M, D, K, 0)[0]
         lam = lam[np.argsort(np.abs(lam))]
         R = abs(lam[33])
         assert faster_roots_cannot_grow(M, D, K, R, STABILITY_TOL, linear_band(model))
@@ -245,12 +245,12 @@ def test_modal_n_modes_keeps_a_heavily_damped_slow_mode():
     """Arnoldi takes the roots nearest zero, modes are ranked by frequency: a mode of
     w = 3.5, zeta = 0.95 (|lambda| 3.5, Im 1.09) is the second lowest and must be among the
     roots asked (modal keeps four spare pairs; review finding with one)."""
-    from rotorcas.eigen.roots import _solve_sparse
+    from rotorcas.eigen.roots import solve_sparse
 
     n = 200
     w = np.arange(1.0, n + 1)
     z = np.full(n, 0.01)
     w[3], z[3] = 3.5, 0.95
-    lam = _solve_sparse(np.eye(n), np.diag(2 * z * w), np.diag(w**2), 2)[0][:2]
+    lam = solve_sparse(np.eye(n), np.diag(2 * z * w), np.diag(w**2), 2)[0][:2]
     exact = -z * w + 1j * w * np.sqrt(1 - z**2)
     np.testing.assert_allclose(lam, exact[np.argsort(exact.imag)][:2], rtol=1e-10)

@@ -28,17 +28,17 @@ def _cases():
                          ids=[c[0] for c in _cases()])
 def test_one_decomposition_gives_the_two_form_roots(name, make, speed, skipped, helpers):
     _, M, D, K, _ = linear_system(make(helpers), speed)
-    inverse = rt._inverse(M, D, K)
-    A, bound = rt._first_order(M, D, K)
-    assert rt._inverse_everywhere(inverse, A, bound) is skipped
+    inverse = rt.inverse_form(M, D, K)
+    A, bound = rt.first_order_matrix(M, D, K)
+    assert rt.inverse_everywhere(inverse, A, bound) is skipped
     # the cheap sufficient test (a lower bound of ||A||) decides the same in these cases
-    assert rt._surely_inverse_only(M, D, K, inverse) is skipped
-    # the two-form computations _solve_all did before (need: direct eigenvalues alone);
+    assert rt.surely_inverse_only(M, D, K, inverse) is skipped
+    # the two-form computations solve_all did before (need: direct eigenvalues alone);
     # with ``need`` from VALUES_FROM DOFs see the next test
     cases = [(None, True)] + [(4, False)] * (M.shape[0] < rt.VALUES_FROM or not skipped)
     for need, vectors in cases:
-        ref = rt._merge(rt._direct(M, D, K, vectors=vectors), rt._inverse(M, D, K))
-        got = rt._solve_all(M, D, K, 0, need)
+        ref = rt.merge_forms(rt.direct_form(M, D, K, vectors=vectors), rt.inverse_form(M, D, K))
+        got = rt.solve_all(M, D, K, 0, need)
         for a, b in zip(got, ref, strict=True):
             np.testing.assert_array_equal(a, b)
 
@@ -65,8 +65,8 @@ def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, make, speed, 
     _, M, D, K, _ = linear_system(make(helpers), speed)
     assert M.shape[0] >= rt.VALUES_FROM
     need = 16
-    ref = rt._solve_all(M, D, K, 0)
-    got = rt._solve_all(M, D, K, 0, need)
+    ref = rt.solve_all(M, D, K, 0)
+    got = rt.solve_all(M, D, K, 0, need)
     # the two LAPACK paths (eigenvalues alone, eigenvalues with vectors) round differently,
     # and on the largest roots of these stiff models by how much depends on the BLAS threads
     # (7e-11 relative with two): every root agrees within its own round-off bound, and to
@@ -76,8 +76,8 @@ def test_eigenvalues_alone_with_vectors_by_inverse_iteration(name, make, speed, 
     np.testing.assert_allclose(got[2], ref[2], rtol=1e-10)
     ok = ref[0].real <= STABILITY_TOL * np.abs(ref[0]) + ref[2]
     assert np.array_equal(got[0].real <= STABILITY_TOL * np.abs(got[0]) + got[2], ok)
-    lam, vec = rt._oscillatory(got[0], got[1])
-    lam_r, vec_r = rt._oscillatory(ref[0], ref[1])
+    lam, vec = rt.oscillatory(got[0], got[1])
+    lam_r, vec_r = rt.oscillatory(ref[0], ref[1])
     np.testing.assert_allclose(lam[:need], lam_r[:need], rtol=1e-11)
     dot = np.abs(np.sum(np.conj(vec[:, :need]) * vec_r[:, :need], axis=0)) / (
         np.linalg.norm(vec[:, :need], axis=0) * np.linalg.norm(vec_r[:, :need], axis=0))
@@ -93,8 +93,8 @@ def test_arnoldi_lowest_modes_agree_with_the_dense_decomposition(speed, helpers)
     """From SPARSE_FROM DOFs modal(n_modes=k) takes the lowest modes from Arnoldi on the
     inverse form: the dense decomposition's roots to 1e-11 and their vectors."""
     _, M, D, K, _ = linear_system(helpers.rotorcas_rotor(helpers.spec(48)), speed)
-    got = rt._solve_sparse(M, D, K, 16)
-    lam, vec = rt._oscillatory(*rt._solve_all(M, D, K, 0)[:2])
+    got = rt.solve_sparse(M, D, K, 16)
+    lam, vec = rt.oscillatory(*rt.solve_all(M, D, K, 0)[:2])
     np.testing.assert_allclose(got[0][:16], lam[:16], rtol=1e-11)
     dot = np.abs(np.sum(np.conj(got[1][:, :16]) * vec[:, :16], axis=0)) / (
         np.linalg.norm(got[1][:, :16], axis=0) * np.linalg.norm(vec[:, :16], axis=0))
