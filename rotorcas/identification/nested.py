@@ -23,7 +23,7 @@ from .._cache import cached_for
 from ..errors import ConvergenceError
 from .formulation import SpeedBlock
 
-__all__ = ["BlockEvaluator", "levenberg_marquardt"]
+__all__ = ["BlockEvaluator", "gauss_newton_finish", "gauss_newton_step", "levenberg_marquardt"]
 
 log = logging.getLogger(__name__)
 
@@ -313,8 +313,8 @@ def levenberg_marquardt(evals: list[BlockEvaluator], theta: np.ndarray, states: 
             if not _stationary(Js, r, theta, lower, upper, scale, 1e-3):
                 status = "no decrease"
                 break
-            theta, states, r, J, extra, status = _finish(evaluate, theta, states, r, J,
-                                                         lower, upper, scale, step_tol)
+            theta, states, r, J, extra, status = gauss_newton_finish(
+                evaluate, theta, states, r, J, lower, upper, scale, step_tol)
             it += extra
             break
         theta, states, r, J, cost = trial, st_new, r_new, J_new, c_new
@@ -331,10 +331,28 @@ def _active(theta: np.ndarray, g: np.ndarray, lower: np.ndarray, upper: np.ndarr
     return ((theta <= lower) & (g > 0)) | ((theta >= upper) & (g < 0))
 
 
-def _gauss_newton_step(Js: np.ndarray, r: np.ndarray, theta: np.ndarray,
-                       lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, float]:
-    """The Gauss-Newton step (scaled) in the unknowns off their active bounds, and its
-    largest component in standard errors."""
+def gauss_newton_step(Js: np.ndarray, r: np.ndarray, theta: np.ndarray,
+                      lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, float]:
+    """The Gauss-Newton step in the unknowns off their active bounds, and its size.
+
+    Parameters
+    ----------
+    Js : numpy.ndarray
+        The Jacobian of the residuals in the scaled unknowns (``J * scale``), m x n.
+    r : numpy.ndarray
+        The residuals, m.
+    theta, lower, upper : numpy.ndarray
+        The unknowns and their bounds, n: an unknown on a bound that the descent direction
+        pushes against is held there.
+
+    Returns
+    -------
+    step : numpy.ndarray
+        The least-squares step ``-J^+ r`` in the scaled unknowns (0 in the held ones).
+    size : float
+        Its largest component in standard errors (those of ``(Js^T Js)^-1`` of the free
+        unknowns); 0 when every unknown is held.
+    """
     step = np.zeros_like(theta)
     free = ~_active(theta, Js.T @ r, lower, upper)
     if not free.any():
@@ -349,24 +367,46 @@ def _stationary(Js: np.ndarray, r: np.ndarray, theta: np.ndarray, lower: np.ndar
                 upper: np.ndarray, scale: np.ndarray, step_tol: float) -> bool:
     """The Gauss-Newton step in the unknowns off their active bounds (scaled) is below
     step_tol standard errors in every one of them."""
-    return _gauss_newton_step(Js, r, theta, lower, upper)[1] <= step_tol
+    return gauss_newton_step(Js, r, theta, lower, upper)[1] <= step_tol
 
 
-def _finish(evaluate: Callable[[np.ndarray, list], tuple[list, np.ndarray, np.ndarray]],
-            theta: np.ndarray, states: list, r: np.ndarray, J: np.ndarray,
-            lower: np.ndarray, upper: np.ndarray, scale: np.ndarray, step_tol: float,
-            max_steps: int = 10) -> tuple[np.ndarray, list, np.ndarray, np.ndarray, int, str]:
+def gauss_newton_finish(
+        evaluate: Callable[[np.ndarray, list], tuple[list, np.ndarray, np.ndarray]],
+        theta: np.ndarray, states: list, r: np.ndarray, J: np.ndarray,
+        lower: np.ndarray, upper: np.ndarray, scale: np.ndarray, step_tol: float,
+        max_steps: int = 10) -> tuple[np.ndarray, list, np.ndarray, np.ndarray, int, str]:
     """Undamped Gauss-Newton steps from a point within 1e-3 standard errors of the
     minimum, each accepted while the step shrinks (the cost cannot tell them apart).
 
     The iteration converges linearly (a residual problem; about x50 per step on the paper's
     example), so it goes on to 1e-2 ``step_tol``: stopping at the first step below
-    ``step_tol`` would leave up to ``step_tol`` standard errors on the table.  "converged"
-    when the step falls below ``step_tol`` (or, as before, stays below 1e-3 standard errors
-    when the state solves' round-off stops it shrinking), else "no decrease"."""
+    ``step_tol`` would leave up to ``step_tol`` standard errors on the table.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(theta, states) -> (states, r, J)``: the residuals and their Jacobian in
+        the unknowns at ``theta``, from the given states.
+    theta, states, r, J : numpy.ndarray, list, numpy.ndarray, numpy.ndarray
+        The start and its states, residuals and Jacobian.
+    lower, upper, scale : numpy.ndarray
+        The unknowns' bounds and scales (the steps are clipped to the bounds).
+    step_tol : float
+        Converged below this many standard errors (see above).
+    max_steps : int
+        Steps at most.
+
+    Returns
+    -------
+    tuple
+        ``(theta, states, r, J, steps, status)`` at the last accepted step; status is
+        "converged" when the step fell below ``step_tol`` (or, as before, stays below 1e-3
+        standard errors when the state solves' round-off stops it shrinking), else
+        "no decrease".
+    """
     prev = np.inf
     for k in range(max_steps + 1):
-        step, size = _gauss_newton_step(J * scale, r, theta, lower, upper)
+        step, size = gauss_newton_step(J * scale, r, theta, lower, upper)
         if size <= 1e-2 * step_tol or size >= 0.5 * prev or k == max_steps:
             break
         try:

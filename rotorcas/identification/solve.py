@@ -48,7 +48,7 @@ from .result import Identification, analyse
 from .simultaneous import IPOPT_OK, SimultaneousNLP
 from .unknowns import UnknownSet, apply, build_unknowns
 
-__all__ = ["APPROACHES", "identify"]
+__all__ = ["APPROACHES", "forward_states", "identify"]
 
 #: the two ways of solving the least squares (see the module docstring)
 APPROACHES = ("nested", "simultaneous")
@@ -97,11 +97,46 @@ def _forward_at(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray, speeds: n
     return H, states, refs, failures
 
 
-def _forward_states(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray,
-                    speeds: np.ndarray, H: int | None
-                    ) -> tuple[int, dict[float, tuple], dict[float, tuple]]:
-    """As :func:`_forward_at`, raising the first speed's ConvergenceError.  Returns
-    (H, states, refs)."""
+def forward_states(rotor: Rotor, unknowns: UnknownSet, theta: np.ndarray,
+                   speeds: np.ndarray, H: int | None
+                   ) -> tuple[int, dict[float, tuple], dict[float, tuple]]:
+    """The forward model at ``theta``: what the identification's equations hold at a solution.
+
+    Static journals from :func:`rotorcas.static` and orbit samples from
+    :func:`rotorcas.periodic_orbit` (film nonlinearity, no Floquet multipliers) of the rotor
+    with the unknowns set to ``theta``, at every speed.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor, its unknowns at any value.
+    unknowns : UnknownSet
+        The unknowns (:func:`rotorcas.identification.unknowns.build_unknowns`).
+    theta : numpy.ndarray
+        Their values, in their units.
+    speeds : numpy.ndarray
+        Speeds, rad/s.
+    H : int or None
+        Harmonics of the orbits; None: as many as the periodic solver needs at any speed,
+        at least 12.
+
+    Returns
+    -------
+    H : int
+        The harmonics used.
+    states : dict
+        speed -> ``(s, U)``: the journals' static displacements (m, the journal DOFs) and
+        their orbit at ``2 H + 1`` equally spaced times over a period (journal DOFs x
+        samples, m).
+    refs : dict
+        speed -> ``(K, C)``: the films' stiffness and damping at the static equilibrium,
+        block diagonal over the journals (N/m, N s/m).
+
+    Raises
+    ------
+    ConvergenceError
+        The forward model did not converge at some speed (the first such speed's error).
+    """
     H_out, states, refs, failures = _forward_at(rotor, unknowns, theta, speeds, H)
     if failures:
         raise next(iter(failures.values()))

@@ -12,7 +12,7 @@ import pytest
 import rotorcas as rc
 from rotorcas.identification.formulation import Fixed, build_graph, make_blocks
 from rotorcas.identification.nested import BlockEvaluator
-from rotorcas.identification.solve import _forward_states
+from rotorcas.identification.solve import forward_states
 from rotorcas.identification.unknowns import build_unknowns
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
@@ -29,7 +29,7 @@ def line_case(line_rotor):
     data = rc.synthetic_measurements(line_rotor, [300.0, 450.0], probes, harmonics_used=H)
     unk = build_unknowns(line_rotor, ("misalignment", "unbalance"), None, None, None)
     fixed = Fixed.of(line_rotor.model, unk)
-    _, states, refs = _forward_states(line_rotor, unk, LINE_TRUTH, data.speeds, H)
+    _, states, refs = forward_states(line_rotor, unk, LINE_TRUTH, data.speeds, H)
     blocks = make_blocks(fixed, data, H, refs)
     return data, unk, fixed, states, blocks
 
@@ -78,7 +78,7 @@ def test_sensitivities_against_finite_differences(paper_rotor):
                          None)
     fixed = Fixed.of(paper_rotor.model, unk)
     theta = np.array([8e-4, 1e-4, 2e-4, -3e-4, 1e-4, 3e-5, 1.1])
-    _, states, refs = _forward_states(paper_rotor, unk, theta, data.speeds, 12)
+    _, states, refs = forward_states(paper_rotor, unk, theta, data.speeds, 12)
     ev = BlockEvaluator(make_blocks(fixed, data, 12, refs)[0])
     s, U = states[500.0]
     _, J = ev.residuals(theta, *ev.solve_states(theta, s, U))

@@ -234,7 +234,7 @@ def test_gauss_newton_finish_goes_past_the_cost_round_off():
     """Near the minimum the cost's round-off hides the decrease of a 1e-5-standard-error
     step; the polish must still finish by Gauss-Newton steps (a residual problem whose GN
     iteration converges linearly), not stop at the first step below step_tol."""
-    from rotorcas.identification.nested import _finish, _gauss_newton_step
+    from rotorcas.identification.nested import gauss_newton_finish, gauss_newton_step
 
     def residual(th):
         r = np.array([th[0] - 1.0 + 0.3 * th[1] ** 2, th[1] - 2.0, 0.4 * th[0] * th[1] - 0.5])
@@ -249,11 +249,12 @@ def test_gauss_newton_finish_goes_past_the_cost_round_off():
     th = np.array([-0.2, 2.0])
     for _ in range(60):  # the minimum, to round-off
         r, J = residual(th)
-        th = th + _gauss_newton_step(J, r, th, lo, hi)[0]
+        th = th + gauss_newton_step(J, r, th, lo, hi)[0]
     start = th + np.array([3e-5, -2e-5])
     r, J = residual(start)
-    assert _gauss_newton_step(J, r, start, lo, hi)[1] > 1e-5
-    th_f, _, r_f, J_f, steps, status = _finish(evaluate, start, [], r, J, lo, hi, scale, 1e-6)
+    assert gauss_newton_step(J, r, start, lo, hi)[1] > 1e-5
+    th_f, _, r_f, J_f, steps, status = gauss_newton_finish(evaluate, start, [], r, J, lo, hi,
+                                                           scale, 1e-6)
     assert status == "converged" and steps >= 2
-    assert _gauss_newton_step(J_f, r_f, th_f, lo, hi)[1] <= 1e-8
+    assert gauss_newton_step(J_f, r_f, th_f, lo, hi)[1] <= 1e-8
     np.testing.assert_allclose(th_f, th, rtol=0, atol=1e-8)  # standard errors are O(1) here
