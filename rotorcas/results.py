@@ -60,7 +60,9 @@ if TYPE_CHECKING:
 __all__ = [
     "Presenter",
     "Result",
+    "atomic_write",
     "atomic_write_text",
+    "csv_cell",
     "presenter_for",
     "register_presenter",
     "to_plain",
@@ -260,7 +262,20 @@ def to_plain(obj: Any) -> Any:
     return obj
 
 
-def _cell(v: Any) -> Any:
+def csv_cell(v: Any) -> Any:
+    """A value as :func:`write_csv` writes it in a cell through the csv module.
+
+    Parameters
+    ----------
+    v : Any
+        One entry of a column.
+
+    Returns
+    -------
+    Any
+        "true"/"false" for a boolean, a Python int for an integer, the text of a float to 10
+        significant digits (``%.10g``, as the fast path writes it), anything else as it is.
+    """
     if isinstance(v, bool | np.bool_):
         return "true" if v else "false"
     if isinstance(v, int | np.integer):
@@ -270,9 +285,31 @@ def _cell(v: Any) -> Any:
     return v
 
 
-def _atomic(path: Path, write: Callable[[Path], None]) -> Path:
-    """Write through a temporary file in the same folder, then rename it into place: a reader
-    (or a crash) never sees half a file."""
+def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
+    """Write a file through a temporary one in the same folder, then rename it into place.
+
+    A reader (or a crash) never sees half a file: ``path`` holds either its old content or
+    all of the new.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file to write; its folder is made if missing.
+    write : callable
+        ``write(tmp)`` writes the whole content to the path it is given (a hidden file
+        beside ``path``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    BaseException
+        Whatever ``write`` or the rename raises (an interrupt included): the temporary file
+        is removed first and ``path`` is left as it was.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     # a hidden name in the same folder (os.replace is atomic within one file system); opened
     # normally so that the file gets the usual permissions
@@ -290,7 +327,7 @@ def atomic_write_text(path: Path, text: str) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     def write(p: Path) -> None:
         p.write_text(text, encoding="utf-8")
-    return _atomic(path, write)
+    return atomic_write(path, write)
 
 
 def atomic_savez(path: Path, arrays: Mapping[str, np.ndarray]) -> Path:
@@ -300,7 +337,7 @@ def atomic_savez(path: Path, arrays: Mapping[str, np.ndarray]) -> Path:
     def write(p: Path) -> None:
         with p.open("wb") as fh:
             np.savez(fh, **{k: _loadable(v) for k, v in arrays.items()})  # type: ignore[arg-type]
-    return _atomic(path, write)
+    return atomic_write(path, write)
 
 
 def _loadable(value: Any) -> Any:
@@ -332,5 +369,5 @@ def write_csv(path: Path, columns: Mapping[str, Any]) -> Path:
             w = csv.writer(fh, lineterminator="\n")
             w.writerow(names)
             for row in zip(*cols, strict=True):
-                w.writerow([_cell(v) for v in row])
-    return _atomic(path, write)
+                w.writerow([csv_cell(v) for v in row])
+    return atomic_write(path, write)

@@ -225,7 +225,7 @@ def test_summaries_are_json_with_units(results):
 
 
 def test_csv_fast_path_writes_the_same_text(tmp_path):
-    from rotorcas.results import _cell, write_csv
+    from rotorcas.results import csv_cell, write_csv
 
     rng = np.random.default_rng(1)
     cols = {"t_s": np.linspace(0, 2, 101), "harmonic": np.arange(101),
@@ -235,7 +235,7 @@ def test_csv_fast_path_writes_the_same_text(tmp_path):
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(list(cols))
         for row in zip(*cols.values(), strict=True):
-            w.writerow([_cell(v) for v in row])
+            w.writerow([csv_cell(v) for v in row])
     assert fast == (tmp_path / "ref.csv").read_text()
     # mixed with booleans: the csv module, booleans as true/false
     text = write_csv(tmp_path / "b.csv", {"x_m": [0.5, 1.5], "stable": [True, False]}).read_text()

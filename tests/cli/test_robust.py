@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from rotorcas.cli import main
-from rotorcas.results import _atomic, atomic_write_text
+from rotorcas.results import atomic_write, atomic_write_text
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 JEFFCOTT = (PROBLEMS / "jeffcott.toml").read_text()
@@ -101,7 +101,7 @@ def test_writes_are_atomic(tmp_path):
         raise OSError("disk full")
 
     with pytest.raises(OSError, match="disk full"):
-        _atomic(path, half)
+        atomic_write(path, half)
     assert path.read_text() == "old"
     assert [x.name for x in tmp_path.iterdir()] == ["a.json"]
 

@@ -209,13 +209,13 @@ def test_result_contract_and_run_identify(paper_rotor, tmp_path):
 
     import rotorcas.results as results_mod
     target = tmp_path / "interrupted" / "identification.csv"
-    orig = results_mod._cell
-    results_mod._cell = boom
+    orig = results_mod.csv_cell
+    results_mod.csv_cell = boom
     try:
         with pytest.raises(Interrupted):
             fit.to_csv(target)
     finally:
-        results_mod._cell = orig
+        results_mod.csv_cell = orig
     assert not target.exists() and list(target.parent.iterdir()) == []
     figs = fit.plot()
     assert set(figs) == {"spectra", "static"}
