@@ -1,7 +1,7 @@
 """The worker side of :func:`rotorcas.sweep` and the executor that runs it.
 
-What a worker computes: :func:`_block` solves every misalignment at one speed and
-:func:`_retry` a failed point again from its converged neighbours' solutions, each point
+What a worker computes: :func:`solve_block` solves every misalignment at one speed and
+:func:`retry_point` a failed point again from its converged neighbours' solutions, each point
 under its ``timeout`` (:func:`_time_limit`, SIGALRM); both return :class:`_Point` records
 (a point's table rows, and the seed a neighbour's retry starts from, or the reason it
 failed).  They are module-level functions so that a process pool can pickle them, and each
@@ -231,10 +231,42 @@ def _periodic_point(fam: Any, speed: float, b: np.ndarray, guess: Any
                                    "and from the linear response)") from None
 
 
-def _block(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: float,
-           misalignments: list[Any], coupling: int, x: float | None,
-           n_harmonics: int, timeout: float | None = None) -> list[_Point]:
-    """All misalignments at one speed; runs in a worker."""
+def solve_block(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: float,
+                misalignments: list[Any], coupling: int, x: float | None,
+                n_harmonics: int, timeout: float | None = None) -> list[_Point]:
+    """All misalignments at one speed: the task :func:`rotorcas.sweep` hands its workers.
+
+    Parameters
+    ----------
+    key, payload : str, bytes
+        The pickled rotor family and its cache key in the worker (:data:`_WORKER_CACHE`).
+    analysis, nonlinearity : str
+        "static" or "periodic"; the film model of the orbits.
+    speed : float
+        The speed, rad/s.
+    misalignments : list
+        The misalignment values of the sweep, in order (each a scalar or per-bearing).
+    coupling : int
+        The index of the coupling they apply to.
+    x : float or None
+        The station the periodic rows report the orbit at (None: every bearing).
+    n_harmonics : int
+        Harmonics reported per orbit.
+    timeout : float, optional
+        Seconds each point may take (SIGALRM in the worker's main thread).
+
+    Returns
+    -------
+    list of _Point
+        One per misalignment, in order: its table rows and the seed a neighbour's retry
+        may start from, or its NaN rows and the reason it failed (an error of
+        :data:`POINT_ERRORS`).
+
+    Raises
+    ------
+    Exception
+        Any other error (a bug), noted with the point where it happened: the sweep stops.
+    """
     state = _worker_state(f"{key}:{nonlinearity}", payload, nonlinearity)
     fam = state["family"]
     fam.forget()  # a block's answer must not depend on which worker ran which block before
@@ -294,10 +326,31 @@ def _from_seed(fam: Any, analysis: str, speed: float, b: np.ndarray, seed: _Seed
     return guess, s
 
 
-def _retry(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: float,
-           index: int, mis: Any, coupling: int, x: float | None, n_harmonics: int,
-           timeout: float | None, reason: str, seeds: list[_Seed]) -> _Point:
-    """A failed point again, from each converged neighbour in turn; runs in a worker."""
+def retry_point(key: str, payload: bytes, analysis: str, nonlinearity: str, speed: float,
+                index: int, mis: Any, coupling: int, x: float | None, n_harmonics: int,
+                timeout: float | None, reason: str, seeds: list[_Seed]) -> _Point:
+    """A failed point again, from each converged neighbour in turn; runs in a worker.
+
+    Parameters
+    ----------
+    key, payload, analysis, nonlinearity, speed, coupling, x, n_harmonics, timeout
+        As for :func:`solve_block`.
+    index : int
+        The point's position in the misalignment list.
+    mis : Any
+        Its misalignment value.
+    reason : str
+        Why it failed the first time.
+    seeds : list of _Seed
+        The converged neighbours' solutions, tried in turn, each directly and then through
+        the midpoint between them.
+
+    Returns
+    -------
+    _Point
+        The point solved from the first seed that converges (its rows say which in
+        ``retried_from``), or its NaN rows with ``reason`` and what each try gave.
+    """
     fam = _worker_state(f"{key}:{nonlinearity}", payload, nonlinearity)["family"]
     fam.forget()
     model = fam.model

@@ -54,17 +54,17 @@ import numpy as np
 
 from ._sweep_workers import (
     POINT_ERRORS,
-    _block,
     _executor,
     _failed,
     _label,
     _offsets,
     _Point,
-    _retry,
     _Runner,
     _stop,
     _Task,
     _where,
+    retry_point,
+    solve_block,
 )
 from ._validate import choice, finite, fmt, positive
 from .errors import ModelError
@@ -263,7 +263,7 @@ def sweep(
     def block_fallback(i: int) -> Callable[[str], list[_Point]]:
         return lambda reason: [failed(i, j, reason) for j in range(len(mis))]
 
-    tasks = [_Task(_block, (key, payload, analysis, nonlinearity, float(w), mis, coupling, x,
+    tasks = [_Task(solve_block, (key, payload, analysis, nonlinearity, float(w), mis, coupling, x,
                             harmonics, timeout), f"the block at {w:g} rad/s", len(mis),
                    block_fallback(i)) for i, w in enumerate(speeds)]
     pool, owned = _executor(executor)
@@ -330,7 +330,7 @@ def _retry_failed(runner: _Runner, grid: list[list[_Point]], speeds: list[float]
             before = grid[i][j].reason
             return lambda reason: failed(i, j, f"{before}; {reason}")
 
-        tasks = [_Task(_retry, (*head, speeds[i], j, mis[j], coupling, x, harmonics, timeout,
+        tasks = [_Task(retry_point, (*head, speeds[i], j, mis[j], coupling, x, harmonics, timeout,
                                 grid[i][j].reason, seeds),
                        f"the retry of the {_where(speeds[i], labels[j])}", 2 * len(seeds),
                        fallback(i, j))

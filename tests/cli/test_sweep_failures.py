@@ -84,7 +84,7 @@ def _slow_or_failing(key, payload, analysis, nonlinearity, speed, *rest):
 def test_a_failed_block_cancels_the_rest_and_stops_the_workers(tmp_path, monkeypatch):
     monkeypatch.setenv("SWEEP_TEST_DIR", str(tmp_path))
     # the pool forks after the patch, so its workers run the patched block
-    monkeypatch.setattr(sweep_mod, "_block", _slow_or_failing)
+    monkeypatch.setattr(sweep_mod, "solve_block", _slow_or_failing)
     p = rc.load_problem(PROBLEMS / "jeffcott.toml")
     with pytest.raises(rc.ConvergenceError, match="block at 1 rad/s failed"):
         # the slow block comes first: the failure must not wait for it
@@ -101,7 +101,7 @@ def _dies(key, payload, analysis, nonlinearity, speed, *rest):
 
 
 def test_a_worker_that_dies_is_a_solver_failure_naming_the_fix(monkeypatch):
-    monkeypatch.setattr(sweep_mod, "_block", _dies)
+    monkeypatch.setattr(sweep_mod, "solve_block", _dies)
     p = rc.load_problem(PROBLEMS / "jeffcott.toml")
     with pytest.raises(rc.ConvergenceError, match=r"a sweep worker process died.*serial"):
         rc.sweep(p, [100.0, 200.0, 300.0])
@@ -120,7 +120,7 @@ SCRIPT = textwrap.dedent("""
         time.sleep(60)
         return []
 
-    sweep_mod._block = slow
+    sweep_mod.solve_block = slow
     sys.exit(main(sys.argv[1:]))
 """)
 

@@ -125,15 +125,15 @@ def test_a_static_retry_starts_from_the_neighbours_journals(jeff, reference, mon
 
 # -- what the executor fails to deliver --------------------------------------------------
 def test_a_block_that_returns_none_is_retried_and_else_says_so(jeff, reference, monkeypatch):
-    real = sweep_mod._block
-    monkeypatch.setattr(sweep_mod, "_block",
+    real = sweep_mod.solve_block
+    monkeypatch.setattr(sweep_mod, "solve_block",
                         lambda *a: None if a[4] == 400.0 else real(*a))
     with ThreadPoolExecutor(max_workers=2) as pool:
         tab = rc.sweep(jeff, SPEEDS, executor=pool)
     assert not tab.partial and (tab.columns["retried_from"][at(tab, 400.0)] != "").all()
     np.testing.assert_allclose(tab.columns["y_m"], reference.columns["y_m"], rtol=1e-8)
 
-    monkeypatch.setattr(sweep_mod, "_retry", lambda *a: None)
+    monkeypatch.setattr(sweep_mod, "retry_point", lambda *a: None)
     with ThreadPoolExecutor(max_workers=2) as pool:
         tab = rc.sweep(jeff, SPEEDS, executor=pool)
     (fail,) = tab.failures
