@@ -19,7 +19,7 @@ from typing import Any
 import tomlkit
 from tomlkit.items import AoT
 
-from . import _schema
+from . import schema
 from .errors import ModelError
 from .model import Rotor
 from .model import files as rotor_files
@@ -132,12 +132,12 @@ def _as_written(table: dict[str, Any], old: dict[str, Any] | None, record: Any
     still holds kept as the file wrote it: an edit of one key leaves the others' spelling
     (``k_rot = [2e5, 2e5]``) and those given at their defaults (``beam = "timoshenko"``)."""
     out = dict(table)
-    fields = {f.name: f for f in _schema.declared(record)}
+    fields = {f.name: f for f in schema.declared(record)}
     for key, value in (old or {}).items():
         if key not in fields:
             continue
         try:
-            same = _same(_schema.held(fields[key], value), getattr(record, key))
+            same = _same(schema.held(fields[key], value), getattr(record, key))
         except (TypeError, ValueError):  # not a value of this field any more
             same = False
         if same:

@@ -47,14 +47,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import _schema
-from ._schema import INT, LIST, NUM, PAIR, STR, TABLE, param
+from . import schema
 from ._validate import suggest
 from .bearings import files as bearing_files
 from .bearings import fit_load_deflection
 from .errors import ModelError
 from .model import Material, Rotor
 from .model import files as rotor_files
+from .schema import INT, LIST, NUM, PAIR, STR, TABLE, param
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -83,11 +83,11 @@ COMPONENTS: dict[str, dict[str, tuple[str, bool]]] = {
     for name in ROTOR_TABLES if name == "bearing" or name in rotor_files.COMPONENTS}
 #: the same of the single tables
 SINGLE: dict[str, dict[str, tuple[str, bool]]] = {
-    "problem": _schema.keys(About), **{name: rotor_files.KEYS[name] for name in
+    "problem": schema.keys(About), **{name: rotor_files.KEYS[name] for name in
                                        rotor_files.SINGLES}}
 #: ``{table: {key: (unit, help)}}`` of the same keys (for the documentation)
 NOTES: dict[str, dict[str, tuple[str, str]]] = {
-    "problem": {key: _schema.note(About, key) for key in SINGLE["problem"]},
+    "problem": {key: schema.note(About, key) for key in SINGLE["problem"]},
     **rotor_files.NOTES, "bearing": bearing_files.NOTES}
 
 
@@ -237,18 +237,18 @@ def _check_value(where: _Where, table: str, key: str, kind: str, value: Any,
     raise AssertionError(kind)  # pragma: no cover - schema kinds are fixed
 
 
-def _check_table(where: _Where, table: str, values: Any, schema: dict[str, tuple[str, bool]],
+def _check_table(where: _Where, table: str, values: Any, accepted: dict[str, tuple[str, bool]],
                  subs: dict[str, type] | None = None) -> dict[str, Any]:
     if not isinstance(values, dict):
         raise where.error(table, None, f"must be a table, got {values!r}")
     out = {}
     for key, value in values.items():
-        if key not in schema:
-            raise where.error(table, key, "is not a known key" + suggest(key, schema)
-                              + f"; accepted: {', '.join(schema)}")
-        sub = _schema.keys(subs[key]) if subs and key in subs else None
-        out[key] = _check_value(where, table, key, schema[key][0], value, sub)
-    for key, (_, required) in schema.items():
+        if key not in accepted:
+            raise where.error(table, key, "is not a known key" + suggest(key, accepted)
+                              + f"; accepted: {', '.join(accepted)}")
+        sub = schema.keys(subs[key]) if subs and key in subs else None
+        out[key] = _check_value(where, table, key, accepted[key][0], value, sub)
+    for key, (_, required) in accepted.items():
         if required and key not in values:
             raise where.error(table, key, "is missing (required)")
     return out
@@ -312,10 +312,10 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
             if name == "bearing":
                 x, fit = t.pop("x"), t.pop("fit", None)
                 model = bearing_files.FILE_MODELS.get(t.get("model", bearing_files.DEFAULT_MODEL))
-                for key in _schema.ranged(model) if model is not None else ():
+                for key in schema.ranged(model) if model is not None else ():
                     try:  # the model checks them too; here the message names the key
                         if key in t:
-                            _schema.within(model, key, t[key], f"bearing {key}")
+                            schema.within(model, key, t[key], f"bearing {key}")
                     except ModelError as exc:
                         raise where.error(_label(name, i), key, str(exc)) from None
                 try:

@@ -2,7 +2,7 @@
 
 :data:`FILE_MODELS` names the film models a file describes (the table's ``model`` key; the
 first is the default).  Their fields, declared once with kind, unit and help
-(:func:`rotorcas._schema.param`), are the table's keys (:data:`KEYS`, :data:`NOTES`); the
+(:func:`rotorcas.schema.param`), are the table's keys (:data:`KEYS`, :data:`NOTES`); the
 loader builds a model from a table with :func:`from_table` and the writer turns one back
 into a table with :func:`to_table`, so every bearing that loads also saves.  The keys
 around the film, ``x`` and ``fit`` (a file name), are the problem file's business
@@ -24,9 +24,9 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from .. import _schema
-from .._schema import NUM, STR
+from .. import schema
 from ..errors import ModelError
+from ..schema import NUM, STR
 from .finite_bearing import FiniteBearing
 from .short_bearing import ShortBearing
 
@@ -40,12 +40,12 @@ DEFAULT_MODEL = next(iter(FILE_MODELS))
 
 def _note(cls: type, key: str, users: str = "") -> tuple[str, str]:
     """(unit, help) of a declared field, the models that take it added."""
-    unit, text = _schema.note(cls, key)
+    unit, text = schema.note(cls, key)
     return unit, text + (f"; model = {users}" if users else "")
 
 
 def _keys() -> tuple[dict[str, tuple[str, bool]], dict[str, tuple[str, str]]]:
-    models = {name: {f.name: f for f in _schema.declared(cls)}
+    models = {name: {f.name: f for f in schema.declared(cls)}
               for name, cls in FILE_MODELS.items()}
     default = FILE_MODELS[DEFAULT_MODEL]
     keys: dict[str, tuple[str, bool]] = {"x": (NUM, True)}
@@ -65,10 +65,10 @@ def _keys() -> tuple[dict[str, tuple[str, bool]], dict[str, tuple[str, str]]]:
                 keys[key] = (f.metadata["kind"], False)
                 notes[key] = _note(FILE_MODELS[name], key, users)
     for name, cls in FILE_MODELS.items():  # an angle in degrees, as <key>_deg
-        for alt, key in _schema.degree_keys(cls).items():
+        for alt, key in schema.degree_keys(cls).items():
             if alt not in keys:
                 keys[alt] = (keys[key][0], False)
-                notes[alt] = _schema.degree_notes(cls)[alt]
+                notes[alt] = schema.degree_notes(cls)[alt]
     keys["fit"] = (STR, False)
     notes["fit"] = ("", "load-deflection table (CSV, relative to the file): the fitted F-hat "
                         "of eq. 12-13")
@@ -94,10 +94,10 @@ def from_table(table: dict[str, Any]) -> Any:
     cls = FILE_MODELS.get(model)
     if cls is None:
         raise ModelError(f"model must be {' or '.join(map(repr, FILE_MODELS))}, got {model!r}")
-    keys = _schema.from_degrees(keys, _schema.degree_keys(cls))
-    foreign = [k for k in keys if k not in _schema.keys(cls)]
+    keys = schema.from_degrees(keys, schema.degree_keys(cls))
+    foreign = [k for k in keys if k not in schema.keys(cls)]
     if foreign:
-        owners = [n for n, c in FILE_MODELS.items() if all(k in _schema.keys(c) for k in foreign)]
+        owners = [n for n, c in FILE_MODELS.items() if all(k in schema.keys(c) for k in foreign)]
         need = " or ".join(f"model = {n!r}" for n in owners) or "another model"
         listed = ", ".join(foreign[:-1]) + " and " * (len(foreign) > 1) + foreign[-1]
         raise ModelError(f"{listed} need{'s' * (len(foreign) == 1)} {need} (this table's "
@@ -120,4 +120,4 @@ def to_table(film: Any) -> dict[str, Any]:
         known = " and ".join(cls.__name__ for cls in FILE_MODELS.values())
         raise ModelError(f"a {type(film).__name__} cannot be written to a problem file (only "
                          f"{known} and their fitted forms can)")
-    return {**({} if model == DEFAULT_MODEL else {"model": model}), **_schema.table(film)}
+    return {**({} if model == DEFAULT_MODEL else {"model": model}), **schema.table(film)}

@@ -10,9 +10,9 @@ from typing import cast
 import casadi as ca
 import numpy as np
 
-from .._schema import INT, LIST, STR, param
 from .._validate import choice, fmt
 from ..errors import ConvergenceError, ModelError
+from ..schema import INT, LIST, STR, param
 from .force_model import FilmForceModel
 from .journal_bearing import JournalBearing
 from .reynolds import (

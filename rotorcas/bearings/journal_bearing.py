@@ -6,7 +6,7 @@ pocket and lobe keys, their checks and defaults, and what follows from them (``r
 ``bore``, ``h0``, ``fitted``).  A subclass adds its film's own fields and ``_force_sx``.
 
 Each field is declared once, with its problem-file kind, unit and help
-(:func:`rotorcas._schema.param`): the ``[[bearing]]`` keys of a problem file, the writer of
+(:func:`rotorcas.schema.param`): the ``[[bearing]]`` keys of a problem file, the writer of
 :func:`rotorcas.save_problem` and the generated reference derive from these declarations.
 """
 
@@ -18,10 +18,10 @@ from functools import cached_property
 
 import numpy as np
 
-from .. import _schema
-from .._schema import NUM, STR, param
+from .. import schema
 from .._validate import choice, finite, fmt, positive
 from ..errors import ModelError
+from ..schema import NUM, STR, param
 from .fit import LoadDeflectionFit
 from .fitted_bearing import FittedBearing
 from .force_model import FilmForceModel
@@ -132,8 +132,8 @@ class JournalBearing(FilmForceModel):
         choice("kind", self.kind, KINDS)
         for name in ("length", "diameter", "clearance", "viscosity"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
-        for name in _schema.ranged(self):  # the magnitudes, against their declared ranges
-            _schema.within(self, name, getattr(self, name), f"bearing {name}")
+        for name in schema.ranged(self):  # the magnitudes, against their declared ranges
+            schema.within(self, name, getattr(self, name), f"bearing {name}")
         if self.clearance >= 0.5 * self.diameter:
             raise ModelError(
                 f"clearance={fmt(self.clearance)} m must be smaller than the journal radius "

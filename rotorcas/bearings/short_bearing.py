@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .._schema import INT, param
 from .._validate import fmt
 from ..errors import ModelError
+from ..schema import INT, param
 from .film import film_force_sx
 from .journal_bearing import KINDS, JournalBearing
 

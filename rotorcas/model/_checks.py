@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _schema
+from .. import schema
 from .._validate import bounded, finite, fmt
 from ..errors import ModelError
 
@@ -67,7 +67,7 @@ def station(name: str, value: float) -> float:
 def material(name: str, value: Any) -> Any:
     """Check a material's magnitudes (its own class checks signs and Poisson's ratio)."""
     for key in ("E", "rho"):  # the ranges its fields declare
-        _schema.within(type(value), key, getattr(value, key), f"{name} {key}")
+        schema.within(type(value), key, getattr(value, key), f"{name} {key}")
     return value
 
 

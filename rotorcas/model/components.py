@@ -5,7 +5,7 @@ The builder (:mod:`rotorcas.model.rotor`) validates and records; the assembly
 (:mod:`rotorcas.model.assembly`) turns a record into matrices.  Both speak of these records,
 so that neither needs the other's module to name them.  Each field declares, once, its
 problem-file kind, unit, help and the physical range the builder checks
-(:func:`rotorcas._schema.param`): the component tables of a problem file, their writer and
+(:func:`rotorcas.schema.param`): the component tables of a problem file, their writer and
 their documentation derive from them (:mod:`rotorcas.model.files`).
 """
 
@@ -17,7 +17,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .._schema import LIST, NUM, PAIR, STR, TABLE, param
+from ..schema import LIST, NUM, PAIR, STR, TABLE, param
 from ._checks import RANGES
 from .material import Material
 

@@ -3,7 +3,7 @@
 Each array table replays one builder call per table (:data:`COMPONENTS`: ``[[shaft]]`` ->
 ``rotor.shaft(...)``, ``[[misalignment]]`` -> ``rotor.misalign(...)``, ...) and its keys are
 the fields of the record that call keeps (:class:`~rotorcas.model.components.ShaftSpec`,
-...), declared once with kind, unit, help and range (:func:`rotorcas._schema.param`).  The
+...), declared once with kind, unit, help and range (:func:`rotorcas.schema.param`).  The
 single tables (:data:`SINGLES`) are the rotor's options (``[rotor]``: the declared fields of
 :class:`~rotorcas.model.rotor.Rotor`), its default ``[material]`` and its Rayleigh
 ``[damping]``.  Where a file's form differs from the record's, the declaration says so: a
@@ -34,7 +34,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from .. import _schema
+from .. import schema
 from ..errors import ModelError
 from .components import (
     CouplingSpec,
@@ -94,15 +94,15 @@ _RECORDS: dict[str, type] = {**{name: t.record for name, t in SINGLES.items()},
 #: ``{table: {key: (kind, required)}}``, the loader's schema, and ``{table: {key: (unit,
 #: help)}}``, the documentation's, of every table above
 #: (an angle, unit rad, may also be given as ``<key>_deg``: :data:`DEGREES`)
-DEGREES = {name: _schema.degree_keys(cls) for name, cls in _RECORDS.items()}
-KEYS = {name: {**_schema.keys(cls), **{alt: (_schema.keys(cls)[key][0], False)
+DEGREES = {name: schema.degree_keys(cls) for name, cls in _RECORDS.items()}
+KEYS = {name: {**schema.keys(cls), **{alt: (schema.keys(cls)[key][0], False)
                                        for alt, key in DEGREES[name].items()}}
         for name, cls in _RECORDS.items()}
-NOTES = {name: {**{key: _schema.note(cls, key) for key in _schema.keys(cls)},
-                **_schema.degree_notes(cls)} for name, cls in _RECORDS.items()}
+NOTES = {name: {**{key: schema.note(cls, key) for key in schema.keys(cls)},
+                **schema.degree_notes(cls)} for name, cls in _RECORDS.items()}
 #: ``{table: {key: record}}`` of the sub-tables (a component's own ``material``)
-SUBTABLES = {name: _schema.records(cls) for name, cls in _RECORDS.items()
-             if _schema.records(cls)}
+SUBTABLES = {name: schema.records(cls) for name, cls in _RECORDS.items()
+             if schema.records(cls)}
 
 
 class TableError(ModelError):
@@ -123,7 +123,7 @@ def from_table(name: str, table: dict[str, Any]) -> dict[str, Any]:
     TableError
         A sub-table its record refuses (a material with nu = 0.7).
     """
-    out = _schema.from_degrees(table, DEGREES.get(name, {}))
+    out = schema.from_degrees(table, DEGREES.get(name, {}))
     for key, record in SUBTABLES.get(name, {}).items():
         if key in out:
             try:
@@ -135,7 +135,7 @@ def from_table(name: str, table: dict[str, Any]) -> dict[str, Any]:
 
 def to_table(record: Any) -> dict[str, Any]:
     """The table of a record (or of a rotor's options): its required fields, those off
-    their defaults, a sub-table as its record's table (:func:`rotorcas._schema.table`)."""
-    if not dataclasses.is_dataclass(record) or not _schema.declared(record):
+    their defaults, a sub-table as its record's table (:func:`rotorcas.schema.table`)."""
+    if not dataclasses.is_dataclass(record) or not schema.declared(record):
         raise TypeError(f"{type(record).__name__} declares no problem-file fields")  # a bug
-    return _schema.table(record)
+    return schema.table(record)

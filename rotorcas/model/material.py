@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .._schema import NUM, STR, param
 from .._validate import fmt, positive
 from ..errors import ModelError
+from ..schema import NUM, STR, param
 from ._checks import RANGES
 
 __all__ = ["STEEL", "Material"]

@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from .._schema import NUM, STR, param
-from .._schema import within as _check
 from .._validate import choice, fmt, nonnegative, positive, vector
 from ..errors import ModelError
+from ..schema import NUM, STR, param
+from ..schema import within as _check
 from ._checks import (
     RANGES,
     check_journal,

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas import _schema
+from rotorcas import schema
 from rotorcas.bearings import FILE_MODELS, KINDS
 from rotorcas.bearings import files as bearing_files
 from rotorcas.problem import COMPONENTS, NOTES
@@ -169,7 +169,7 @@ def test_bearing_keys_are_the_film_models_fields():
     required = {k for k, (_, req) in keys.items() if req}
     assert required == {"x"} | {k for k in shared if fields[k].default is dataclasses.MISSING}
     assert required == {"x", "kind", "length", "diameter", "clearance", "viscosity"}
-    assert _schema.keys(rc.ShortBearing)["nodes"] == (_schema.INT, False)
+    assert schema.keys(rc.ShortBearing)["nodes"] == (schema.INT, False)
     # the documentation's notes cover every key, each field with its help
     assert set(NOTES["bearing"]) == set(keys)
     assert all(f.metadata["help"] for f in fields.values())

@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas import _schema
 from rotorcas._save import rotor_records
 from rotorcas.model import files as rotor_files
 from rotorcas.model._checks import RANGES
 from rotorcas.problem import COMPONENTS, NOTES, SINGLE
+from rotorcas.schema import LIST, declared
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 
@@ -189,7 +189,7 @@ def test_every_key_has_its_unit_and_help():
                 assert text, (name, key)
     for name, cls in [*((n, c.record) for n, c in rotor_files.COMPONENTS.items()),
                       *((n, s.record) for n, s in rotor_files.SINGLES.items())]:
-        for f in _schema.declared(cls):
+        for f in declared(cls):
             rng = f.metadata["range"]
             if rng is not None:  # a ranged field's unit is its range's
                 assert f.metadata["unit"] == rng[2] and rng in RANGES.values(), (name, f.name)
@@ -210,7 +210,7 @@ def _ranged() -> list[tuple[str, str, tuple[float, float, str]]]:
     out = []
     for name, cls in [*((n, c.record) for n, c in rotor_files.COMPONENTS.items()),
                       *((n, s.record) for n, s in rotor_files.SINGLES.items())]:
-        out += [(name, f.name, f.metadata["range"]) for f in _schema.declared(cls)
+        out += [(name, f.name, f.metadata["range"]) for f in declared(cls)
                 if f.metadata["range"] is not None]
     return out
 
@@ -227,7 +227,7 @@ def test_the_declared_range_is_what_the_builder_refuses(tmp_path, name, key, rng
     bad = [10.0 * hi] + ([0.1 * lo] if lo > 0 else [])
     for value in bad:
         kind = COMPONENTS.get(name, SINGLE.get(name))[key][0]
-        if kind == _schema.LIST:  # the last entry (shaft stations increase)
+        if kind == LIST:  # the last entry (shaft stations increase)
             old = line.split("=", 1)[1].strip().strip("[]").split(",")
             text = "[" + ", ".join([*old[:-1], repr(value)]) + "]"
         else:
