@@ -370,7 +370,7 @@ def load_problem(path: str | Path) -> Problem:
         raise ModelError(f"{path}: cannot read the problem file: {exc}") from None
     data = validate(raw, str(path))
     rotor = build_rotor(data, str(path), path.parent)
-    from ._save import rotor_records
+    from .saving import rotor_records
 
     analyses = {k: dict(v) for k, v in data.items() if k in _declared()}
     return Problem(data=data, rotor=rotor, analyses=analyses, path=path, source=text,
@@ -384,7 +384,7 @@ def dumps(problem: Problem | Rotor | dict[str, Any], path: str | Path | None = N
     A problem read from a file keeps the file's comments and layout wherever its tables did
     not change; its rotor is written as it is now (edits made after loading included).
     """
-    from ._save import rotor_tables, to_toml
+    from .saving import rotor_tables, to_toml
 
     dest = Path(path) if path is not None else None
     if isinstance(problem, dict):

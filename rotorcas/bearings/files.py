@@ -6,7 +6,7 @@ first is the default).  Their fields, declared once with kind, unit and help
 loader builds a model from a table with :func:`from_table` and the writer turns one back
 into a table with :func:`to_table`, so every bearing that loads also saves.  The keys
 around the film, ``x`` and ``fit`` (a file name), are the problem file's business
-(:mod:`rotorcas.problem`, :mod:`rotorcas._save`).
+(:mod:`rotorcas.problem`, :mod:`rotorcas.saving`).
 
 >>> brg = from_table({"model": "finite", "kind": "cylindrical", "length": 0.02,
 ...                   "diameter": 0.02, "clearance": 3e-5, "viscosity": 0.03, "grid": [24, 4]})

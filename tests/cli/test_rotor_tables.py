@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas._save import rotor_records
 from rotorcas.model import files as rotor_files
 from rotorcas.model._checks import RANGES
 from rotorcas.problem import COMPONENTS, NOTES, SINGLE
+from rotorcas.saving import rotor_records
 from rotorcas.schema import LIST, declared
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas._save import _same, rotor_records
 from rotorcas.problem import dumps
+from rotorcas.saving import rotor_records, same_records
 
 PROBLEMS = Path(__file__).resolve().parents[2] / "problems"
 PAPER = PROBLEMS / "sarkar2010.toml"
@@ -26,7 +26,7 @@ def identical(a: rc.Rotor, b: rc.Rotor) -> None:
     ra, rb = rotor_records(a), rotor_records(b)
     for k in ra:
         if k != "bearing":
-            assert _same(ra[k], rb[k]), k
+            assert same_records(ra[k], rb[k]), k
     assert [(x.x, type(x.model).__name__) for x in a.bearings] == \
         [(x.x, type(x.model).__name__) for x in b.bearings]
 

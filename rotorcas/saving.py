@@ -29,7 +29,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["KINDS", "rotor_records", "rotor_tables", "to_toml"]
+__all__ = ["KINDS", "rotor_records", "rotor_tables", "same_records", "to_toml"]
 
 #: problem-file array table -> the Rotor attribute holding its records
 KINDS = {**{name: c.attribute for name, c in rotor_files.COMPONENTS.items()},
@@ -45,11 +45,25 @@ def rotor_records(rotor: Rotor) -> dict[str, Any]:
     return snap
 
 
-def _same(a: Any, b: Any) -> bool:
+def same_records(a: Any, b: Any) -> bool:
+    """Whether two records, or two tuples of records, are equal, as the writer tells edits.
+
+    Parameters
+    ----------
+    a, b : Any
+        Records (component or bearing specs, tables), or tuples of them.
+
+    Returns
+    -------
+    bool
+        True when they are the same object, tuples of the same length whose entries are
+        pairwise the same, or equal by ``==``; False when ``==`` cannot answer (records
+        holding arrays, such as a fitted bearing's): such a record counts as changed.
+    """
     if a is b:
         return True
     if isinstance(a, tuple) and isinstance(b, tuple):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+        return len(a) == len(b) and all(same_records(x, y) for x, y in zip(a, b, strict=True))
     try:
         return bool(a == b)
     except (ValueError, TypeError):  # records holding arrays (a fitted bearing)
@@ -98,7 +112,7 @@ def rotor_tables(rotor: Rotor, dest: Path | None = None, data: dict[str, Any] | 
     data = data or {}
     out: dict[str, Any] = {}
     for name, single in rotor_files.SINGLES.items():
-        if name in old and _same(old[name], now[name]):
+        if name in old and same_records(old[name], now[name]):
             if name in data:
                 out[name] = data[name]
         else:
@@ -111,7 +125,7 @@ def rotor_tables(rotor: Rotor, dest: Path | None = None, data: dict[str, Any] | 
         usable = name in old and len(before) == len(items)
         tables = []
         for i, rec in enumerate(now[name]):
-            if usable and i < len(before) and _same(before[i], rec):
+            if usable and i < len(before) and same_records(before[i], rec):
                 t = dict(items[i])
                 if "fit" in t and src is not None and dest is not None:
                     t["fit"] = _relocate(src / t["fit"], dest.parent)
@@ -137,7 +151,7 @@ def _as_written(table: dict[str, Any], old: dict[str, Any] | None, record: Any
         if key not in fields:
             continue
         try:
-            same = _same(schema.held(fields[key], value), getattr(record, key))
+            same = same_records(schema.held(fields[key], value), getattr(record, key))
         except (TypeError, ValueError):  # not a value of this field any more
             same = False
         if same:
