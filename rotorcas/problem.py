@@ -293,7 +293,7 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
         except ModelError as exc:
             raise where.error(label, None, str(exc)) from None
 
-    from .model._checks import material as check_material
+    from .model.checks import material as check_material
 
     opts = data.get("rotor", {})
     try:

@@ -239,7 +239,7 @@ def sweep(
         raise ModelError("the rotor has no coupling to misalign: leave misalignments out")
     if model.couplings and not 0 <= coupling < len(model.couplings):
         raise ModelError(f"coupling={coupling} is not one of the {len(model.couplings)} couplings")
-    from .model._checks import within
+    from .model.checks import within
 
     for m in misalignments:
         if m is not None:

@@ -18,7 +18,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..schema import LIST, NUM, PAIR, STR, TABLE, param
-from ._checks import RANGES
+from .checks import RANGES
 from .material import Material
 
 __all__ = [

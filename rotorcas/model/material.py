@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from .._validate import fmt, positive
 from ..errors import ModelError
 from ..schema import NUM, STR, param
-from ._checks import RANGES
+from .checks import RANGES
 
 __all__ = ["STEEL", "Material"]
 

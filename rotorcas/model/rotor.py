@@ -19,16 +19,16 @@ from .._validate import choice, fmt, nonnegative, positive, vector
 from ..errors import ModelError
 from ..schema import NUM, STR, param
 from ..schema import within as _check
-from ._checks import (
+from .assembly import Model, assemble
+from .checks import (
     RANGES,
     check_journal,
     no_film_at_support,
     once,
     spring_on_support,
 )
-from ._checks import material as _material
-from ._checks import station as _station
-from .assembly import Model, assemble
+from .checks import material as _material
+from .checks import station as _station
 from .components import (
     SUPPORTS,
     BearingSpec,
@@ -310,7 +310,7 @@ class Rotor:
             factor 1.5 (a unit slip, or a radius for a diameter).  Between 5 % and that factor
             a UserWarning says so (a uniform beam through a stepped journal is a legitimate
             approximation).  Checked again when a shaft or coupling reaching ``x`` is added
-            later, and at assembly (``rotorcas.model._checks.check_journal``).
+            later, and at assembly (``rotorcas.model.checks.check_journal``).
         """
         if not callable(getattr(model, "force", None)):
             raise ModelError(

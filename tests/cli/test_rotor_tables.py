@@ -16,7 +16,7 @@ import pytest
 
 import rotorcas as rc
 from rotorcas.model import files as rotor_files
-from rotorcas.model._checks import RANGES
+from rotorcas.model.checks import RANGES
 from rotorcas.problem import COMPONENTS, NOTES, SINGLE
 from rotorcas.saving import rotor_records
 from rotorcas.schema import LIST, declared
