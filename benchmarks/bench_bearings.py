@@ -2,7 +2,7 @@
 
 Prints microseconds per call of the compiled CasADi functions called from Python with floats
 and with DM inputs (both include CasADi's Python call overhead, shown separately as the cost
-of calling a trivial Function), through preallocated buffers (``rotorcas._compiled.fast``,
+of calling a trivial Function), through preallocated buffers (``rotorcas.compiled.fast``,
 how the solvers call them), and the per-point cost inside a mapped evaluation of 1000
 points (no per-call overhead: what a CasADi-built integrator or NLP pays).
 
@@ -16,7 +16,7 @@ import numpy as np
 from _timing import per_call_us
 
 import rotorcas as rc
-from rotorcas._compiled import fast
+from rotorcas.compiled import fast
 
 KW = dict(length=0.010, diameter=0.020, clearance=30e-6, viscosity=0.03)
 STATE = (10e-6, -20e-6, 1e-3, -2e-3, 500.0)

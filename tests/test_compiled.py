@@ -8,7 +8,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from rotorcas._compiled import fast
+from rotorcas.compiled import fast
 
 
 def _film_like():

@@ -13,8 +13,8 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from .._compiled import fast
 from .._validate import finite, positive, vector
+from ..compiled import fast
 from ..errors import ConvergenceError, FilmOverloadError, ModelError
 from .results import BearingCoefficients, Equilibrium, QuadraticStiffness, bar_transform
 

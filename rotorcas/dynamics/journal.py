@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .._compiled import fast
+from ..compiled import fast
 
 __all__ = ["JournalParameters"]
 

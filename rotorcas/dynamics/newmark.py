@@ -33,7 +33,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._cache import cached_for
-from .._compiled import fast
+from ..compiled import fast
 from ..errors import ConvergenceError
 from .stepping import Progress, bind_constants, outputs_or_interrupt
 from .system import DynamicSystem

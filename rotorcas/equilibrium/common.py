@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 
 from .._cache import cached_for
-from .._compiled import fast
+from ..compiled import fast
 from ..errors import ConvergenceError, FilmOverloadError, ModelError
 from ..model.assembly import Model
 from .solution import BearingState

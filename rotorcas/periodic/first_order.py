@@ -13,7 +13,7 @@ import casadi as ca
 import numpy as np
 
 from .._cache import cached_for
-from .._compiled import fast
+from ..compiled import fast
 from ..dynamics.system import DynamicSystem
 
 __all__ = ["FirstOrder", "evaluate", "force_kernel", "force_only_kernel", "journal_jacobians"]

@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 from numpy.polynomial import legendre as npleg
 
-from .._compiled import fast
 from .._validate import choice, fmt
+from ..compiled import fast
 from ..dynamics.system import DynamicSystem
 from ..errors import ModelError
 from .first_order import evaluate, force_kernel, force_only_kernel

@@ -18,7 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .._compiled import fast
+from ..compiled import fast
 from ..errors import ConvergenceError, ModelError
 from ..model.rotor import Rotor
 

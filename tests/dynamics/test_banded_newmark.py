@@ -57,7 +57,7 @@ def test_banded_newmark_keeps_the_chunks_before_a_ctrl_c(monkeypatch):
     """A Ctrl-C during the journals' compiled Newton call (called through buffers, so the
     interrupt is raised in Python when the call returns) stops the banded route as an
     interrupt, keeping the chunks done, as the compiled route does."""
-    from rotorcas._compiled import FastFunction
+    from rotorcas.compiled import FastFunction
 
     rotor = rc.load_problem(PROBLEMS / "industrial_train.toml").rotor
     kw = {"t_end": 300 * 5e-5, "dt": 5e-5, "nonlinearity": "film", "chunk": 100}

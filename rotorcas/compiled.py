@@ -118,7 +118,26 @@ class FastFunction:
 
 
 def fast(function: ca.Function) -> FastFunction:
-    """The :class:`FastFunction` of ``function``, built once per Function object."""
+    """The :class:`FastFunction` of ``function``, built once per Function object.
+
+    Parameters
+    ----------
+    function : casadi.Function
+        A Function with dense inputs.
+
+    Returns
+    -------
+    FastFunction
+        Called with the Function's inputs (arrays, scalars or columns, see
+        :class:`FastFunction`), it returns a tuple of the outputs as dense 2-D numpy arrays
+        holding the Function's own values, bit for bit.  Cached: the same object for the
+        same Function object while that Function lives.
+
+    Raises
+    ------
+    ValueError
+        An input of ``function`` is sparse.
+    """
     if not hasattr(function, "buffer"):  # pragma: no cover - CasADi before 3.6
         raise RuntimeError("rotorcas needs CasADi >= 3.6 (Function.buffer)")
     wrapped: FastFunction = cached_for(function, "fast", lambda: FastFunction(function))
