@@ -78,10 +78,10 @@ from __future__ import annotations
 import importlib
 
 from ..problem import DECLARED
-from ._base import Analysis, Context, OptionError, Options, option
+from ._base import Analysis, Context, OptionError, Options, option, speed_spellings
 
 __all__ = ["ANALYSES", "MODULES", "Analysis", "Context", "OptionError", "Options", "get",
-           "option"]
+           "option", "speed_spellings"]
 
 #: the declared analyses, in run order (module names in this package)
 MODULES = ("static", "modal", "campbell", "response", "simulate", "periodic", "continuation",

@@ -40,8 +40,19 @@ _SPELLINGS = (("", "rad/s"), ("_rpm", "rpm"), ("_hz", "Hz"), ("_Hz", "Hz"))
 
 
 def speed_spellings(name: str) -> dict[str, str]:
-    """The accepted keys of speed option ``name`` and their units: ``{"speed": "rad/s",
-    "speed_rpm": "rpm", "speed_hz": "Hz", "speed_Hz": "Hz"}``."""
+    """The accepted keys of a speed option in a problem file's table, with their units.
+
+    Parameters
+    ----------
+    name : str
+        The option's name (its key in rad/s), e.g. "speed".
+
+    Returns
+    -------
+    dict
+        key -> unit: ``{"speed": "rad/s", "speed_rpm": "rpm", "speed_hz": "Hz",
+        "speed_Hz": "Hz"}`` for "speed".
+    """
     return {name + suffix: unit for suffix, unit in _SPELLINGS}
 
 

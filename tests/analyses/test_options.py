@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas.analyses import ANALYSES, OptionError
-from rotorcas.analyses._base import speed_spellings
+from rotorcas.analyses import ANALYSES, OptionError, speed_spellings
 from rotorcas.analyses.simulate import SimulateOptions
 from rotorcas.cli import main
 
