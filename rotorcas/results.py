@@ -58,6 +58,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = [
+    "PRESENTER_ATTR",
     "Presenter",
     "Result",
     "atomic_write",
@@ -143,7 +144,7 @@ class Presenter:
 #: themselves, not a module-level table, because a test runner that imports this module a
 #: second time (as pytest's importlib mode can, importing the file by its path to collect
 #: its doctests) would register into one table and look up in the other
-_PRESENTER_ATTR = "_rotorcas_presenter"
+PRESENTER_ATTR = "_rotorcas_presenter"
 
 
 def register_presenter(cls: type, presenter: Presenter) -> Presenter:
@@ -151,14 +152,14 @@ def register_presenter(cls: type, presenter: Presenter) -> Presenter:
 
     Call it beside the class, in the module that defines it (or in one that module's
     package always imports), so that the presenter is there as soon as the class is."""
-    setattr(cls, _PRESENTER_ATTR, presenter)
+    setattr(cls, PRESENTER_ATTR, presenter)
     return presenter
 
 
 def presenter_for(result: Any) -> Presenter:
     """The presenter registered for ``type(result)`` or a base class (a generic one if none)."""
     for cls in type(result).__mro__:
-        found = cls.__dict__.get(_PRESENTER_ATTR)
+        found = cls.__dict__.get(PRESENTER_ATTR)
         if found is not None:
             return found
     return Presenter()

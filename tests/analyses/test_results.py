@@ -250,18 +250,18 @@ def test_presenters_live_beside_their_results():
 
     import rotorcas.results as results
     from rotorcas.analyses.identify import Skipped
-    from rotorcas.results import Result, presenter_for
+    from rotorcas.results import PRESENTER_ATTR, Result, presenter_for
 
     beside = [rc.StaticSolution, rc.Modes, rc.Campbell, rc.Simulation, rc.SweepTable, Skipped]
     for cls in beside:
-        pres = cls.__dict__["_rotorcas_presenter"]
+        pres = cls.__dict__[PRESENTER_ATTR]
         assert type(pres).__module__ == cls.__module__, cls
     for cls in (rc.PeriodicOrbit, rc.Branch):
-        assert type(cls.__dict__["_rotorcas_presenter"]).__module__ == \
+        assert type(cls.__dict__[PRESENTER_ATTR]).__module__ == \
             "rotorcas.periodic.presenters", cls
     # these two define the Result contract themselves, no presenter needed
     for cls in (rc.UnbalanceResponse, rc.Identification):
-        assert issubclass(cls, Result) and "_rotorcas_presenter" not in cls.__dict__
+        assert issubclass(cls, Result) and PRESENTER_ATTR not in cls.__dict__
         for name in ("summary", "table", "plot", "save", "to_csv", "to_dataframe",
                      "__repr__"):
             assert name in cls.__dict__, (cls, name)
