@@ -135,9 +135,15 @@ def test_problem_file_reference_gives_each_rotor_key_its_unit_and_help(tmp_path)
             for key in keys:
                 unit, note = problem.NOTES[name][key]
                 row = block.split(f"* - ``{key}``", 1)[1].split("* - ", 1)[0]
-                assert note and note in row, (name, key)
-                assert not unit or f"; {unit}; " in row, (name, key)
-    assert "required; m; outer diameter; range [1e-06, 100] m" in text
+                cells = [c.split("\n\n")[0].strip() for c in row.split("\n     - ")[1:]]
+                kind, required = keys[key]
+                # key | kind | unit | use | meaning, each from the declaration
+                assert cells[:3] == [kind, unit, "required" if required else "optional"], \
+                    (name, key, cells)
+                assert note and cells[3] == note, (name, key)
+    row = text.split("``[[shaft]]``", 1)[1].split("* - ``diameter``", 1)[1].split("* - ", 1)[0]
+    assert [c.strip() for c in row.split("\n     - ")[1:]] == [
+        "number", "m", "required", "outer diameter; range [1e-06, 100] m"]
     docutils = pytest.importorskip("docutils.core")
     docutils.publish_doctree(text, settings_overrides={"halt_level": 2, "report_level": 2})
 
