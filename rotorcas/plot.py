@@ -8,9 +8,11 @@ from typing import Any
 import numpy as np
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
+from . import plot_symbols as sym
 from .errors import ModelError
-from .units import from_rad_s, unit_label
+from .units import from_rad_s, to_rpm, unit_label
 
 __all__ = [
     "campbell_figure",
@@ -19,11 +21,46 @@ __all__ = [
     "journal_locus_figure",
     "mode_orbits",
     "mode_shape_figure",
+    "nonlinearity_text",
     "orbit_figure",
     "response_curve_figure",
     "rotor_figure",
     "spectrum_figure",
+    "speed_text",
+    "static_figure",
+    "station_text",
 ]
+
+#: what each ``nonlinearity`` of a dynamic system means, as the figures name it
+NONLINEARITY_TEXT = {
+    "linear": "linearised films (K, C at the equilibrium)",
+    "quadratic": "quadratic film model (eq. 29-31)",
+    "quadratic-full": "quadratic film model, six coefficients (eq. 17b)",
+    "film": "full film forces",
+}
+
+
+def speed_text(speed: float) -> str:
+    """A spin speed in rad/s as the figure titles give it: ``"500 rad/s (4775 rpm)"``."""
+    return f"{speed:.5g} rad/s ({to_rpm(speed):.5g} rpm)"
+
+
+def nonlinearity_text(nonlinearity: str) -> str:
+    """The film model a ``nonlinearity`` name stands for (:data:`NONLINEARITY_TEXT`; an
+    unknown name is returned as it is)."""
+    return NONLINEARITY_TEXT.get(nonlinearity, nonlinearity)
+
+
+def station_text(model: Any, x: float) -> str:
+    """``"x = 0.2205 m (journal)"``: a station and what sits there in ``model`` (an oil-film
+    journal, an unbalance, a rigid support), as the figure titles name it."""
+    what = []
+    if model is not None:
+        if any(abs(b.x - x) < 1e-9 for b in model.bearings):
+            what.append("journal")
+        if any(abs(float(model.x[u.node]) - x) < 1e-9 for u in model.unbalances):
+            what.append("unbalance")
+    return f"x = {x:g} m" + (f" ({', '.join(what)})" if what else "")
 
 
 def _mode_title(modes: Any, i: int, u: str) -> str:
@@ -51,8 +88,10 @@ def mode_shape_figure(modes: Any, which: int | list[int] = 0, dof: str = "y",
     ``kind="orbits"`` (default): a 3-D view along the rotor of each node's orbit ellipse over
     one period of the complex shape (Y, Z), the shape at t = 0 as a line through the nodes,
     a dot where each orbit starts and the whirl sense in the title (forward: blue, backward:
-    red).  With ``rotor`` the bearings (red bars), disks (blue discs) and supports (black
-    triangles) are drawn on the axis.  A circular forward mode gives circles, a planar mode
+    red).  With ``rotor`` its components are drawn on the axis in the package's symbols
+    (:mod:`rotorcas.plot_symbols`: the same marker means the same component in every
+    figure), explained with the curves in one legend below the modes; the shapes are
+    normalised, so Y and Z are drawn in (-).  A circular forward mode gives circles, a planar mode
     straight segments.  ``kind="planar"``: the real parts of Y and Z along x (``dof`` solid,
     the other dashed), the old 2-D view.
     """
@@ -74,40 +113,54 @@ def mode_shape_figure(modes: Any, which: int | list[int] = 0, dof: str = "y",
             ax.set_ylabel("shape")
             ax.legend(loc="best", fontsize="small")
         return fig
-    fig = Figure(figsize=(8, 4.2 * len(idx)), layout="constrained")
+    fig = Figure(figsize=(8, 4.2 * len(idx) + 0.8), layout="constrained")
+    whirls, kinds = set(), []
     for k, i in enumerate(idx):
         ax = fig.add_subplot(len(idx), 1, k + 1, projection="3d")
         x, y, z = mode_orbits(modes, i)
-        color = "C0" if modes.whirl[i] == "forward" else "C3"
+        whirl = "forward" if modes.whirl[i] == "forward" else "backward"
+        whirls.add(whirl)
+        color = "C0" if whirl == "forward" else "C3"
         for n in range(x.size):
             ax.plot(np.full(y.shape[1], x[n]), y[n], z[n], "-", color=color, lw=0.9,
-                    gid=f"orbit-{n}")
-            ax.plot([x[n]], [y[n, 0]], [z[n, 0]], "o", color=color, ms=2.5)
-        ax.plot(x, y[:, 0], z[:, 0], "-", color="k", lw=1.2, gid="shape-t0")
+                    gid=f"orbit-{n}", label=f"{whirl} whirl: orbit over one period"
+                    if n == 0 else "_nolegend_")
+        ax.plot(x, y[:, 0], z[:, 0], "o", color="k", ms=2.5, gid="start",
+                label="where each orbit starts (t = 0)")
+        ax.plot(x, y[:, 0], z[:, 0], "-", color="k", lw=1.2, gid="shape-t0",
+                label="shape at t = 0")
         ax.plot([x.min(), x.max()], [0, 0], [0, 0], "-", color="0.6", lw=0.8)
         if rotor is not None:
-            _draw_components(ax, rotor)
+            kinds += _draw_components(ax, rotor)
         ax.set_xlabel("x (m)")
-        ax.set_ylabel("Y")
-        ax.set_zlabel("Z")
+        ax.set_ylabel("Y (-)")
+        ax.set_zlabel("Z (-)")
         ax.set_title(_mode_title(modes, i, u) + ("  [forward: +Y towards +Z]" if k == 0
                                                  else ""), fontsize="medium")
+    lines = [Line2D([], [], color="C0" if w == "forward" else "C3", lw=0.9,
+                    label=f"{w} whirl: orbit over one period")
+             for w in ("forward", "backward") if w in whirls]
+    lines += [Line2D([], [], color="k", ls="none", marker="o", ms=2.5,
+                     label="where each orbit starts (t = 0)"),
+              Line2D([], [], color="k", lw=1.2, label="shape at t = 0")]
+    fig.legend(handles=lines + sym.handles(kinds, scale=0.8), loc="outside lower center",
+               ncol=3, fontsize="small")
     return fig
 
 
-def _draw_components(ax: Any, rotor: Any) -> None:
-    for b in rotor.bearings:
-        ax.plot([b.x, b.x], [0, 0], [-0.25, 0.25], "-", color="C3", lw=4, alpha=0.6,
-                gid="bearing")
-    for sp in getattr(rotor, "springs", ()):
-        ax.plot([sp.x, sp.x], [0, 0], [-0.25, 0.25], "-", color="C1", lw=3, alpha=0.6,
-                gid="spring")
-    for dk in rotor.disks:
-        t = np.linspace(0, 2 * np.pi, 40)
-        ax.plot(np.full(t.size, dk.x), 0.15 * np.cos(t), 0.15 * np.sin(t), "-", color="C0",
-                lw=2, gid="disk")
-    for sup in rotor.supports:
-        ax.plot([sup.x], [0], [-0.3], "k^", ms=8, gid="support")
+def _draw_components(ax: Any, rotor: Any) -> list[str]:
+    """The rotor's components on a 3-D mode-shape axes, in the package's symbols
+    (:mod:`rotorcas.plot_symbols`): on the axis, supports and springs below it, unbalances
+    above; returns the kinds drawn."""
+    below = {"clamped", "pinned", "spring"}
+    drawn = []
+    for kind, xs in sym.rotor_stations(rotor).items():
+        if kind == "misalignment":  # a static offset: no part of a mode
+            continue
+        z = -0.3 if kind in below else (0.3 if kind == "unbalance" else 0.0)
+        sym.draw(ax, kind, xs, 0.0, z)
+        drawn.append(kind)
+    return drawn
 
 
 def campbell_figure(camp: Any, orders: tuple[float, ...] = (1.0,),
@@ -206,63 +259,149 @@ def critical_speed_map_figure(ucs: Any, frequency_units: str = "rad/s") -> Figur
 
 
 def orbit_figure(orbits: dict[str, np.ndarray], title: str = "", clearance: float | None = None,
-                 center: np.ndarray | None = None) -> Figure:
+                 center: np.ndarray | None = None, speed: float | None = None) -> Figure:
     """Orbits (Y, Z) of a station, one curve per label (fig. 8a), in micrometres.
 
-    ``orbits`` maps a label to an (n, 2) array in m; with ``clearance`` and ``center`` (the
-    static journal position relative to the bearing centre) the orbit is drawn around the
-    static position with an arrow towards the bearing centre.
+    ``orbits`` maps a label to an (n, 2) array in m: the label is the legend entry, so it
+    should say which model and method drew the curve (the presenters write e.g. "periodic
+    orbit: fourier, full film forces" and "transient: newmark, quadratic film model (eq.
+    29-31), last revolution").  ``title`` names the station; with ``speed`` (rad/s) the title
+    gives it in rad/s and rpm.  With ``center`` (the static journal position relative to the
+    bearing centre, m) an arrow from the static position points towards the bearing centre,
+    labelled with the distance (and, with ``clearance``, the eccentricity).
     """
-    fig = Figure(figsize=(5.4, 5), layout="constrained")
+    fig = Figure(figsize=(5.6, 5.6), layout="constrained")
     ax = fig.add_subplot()
     styles = ["-", "--", ":", "-."]
+    extent = 0.0
     for i, (label, xy) in enumerate(orbits.items()):
         closed = np.vstack([xy, xy[:1]])
-        ax.plot(1e6 * closed[:, 0], 1e6 * closed[:, 1], styles[i % 4], lw=1.4, label=label)
-    ax.plot([0], [0], "k+", ms=10)
+        ax.plot(1e6 * closed[:, 0], 1e6 * closed[:, 1], styles[i % 4], lw=1.4, label=label,
+                gid=f"orbit-{i}")
+        extent = max(extent, 1e6 * float(np.abs(xy).max()) if xy.size else 0.0)
+    ax.plot([0], [0], "k+", ms=10, label="static equilibrium", gid="equilibrium")
+    if center is not None:
+        c = 1e6 * np.asarray(center, dtype=float)[:2]
+        dist = float(np.hypot(*c))
+        if dist > 0:
+            tip = -c / dist * 0.45 * max(extent, 1e-12)
+            text = f"towards the bearing centre ({dist:.3g} $\\mu$m"
+            if clearance:
+                text += f", eps = {1e-6 * dist / clearance:.3f}"
+            # the arrow from the static position to the label, its head at the label
+            ax.annotate(text + ")", xy=(0.0, 0.0), xytext=(tip[0], tip[1]),
+                        textcoords="data", arrowprops={"arrowstyle": "<-", "color": "0.3"},
+                        fontsize="x-small", ha="center", va="top" if tip[1] < 0 else "bottom",
+                        gid="to-centre")
     ax.set_xlabel(r"$\Delta y$ ($\mu$m)")
     ax.set_ylabel(r"$\Delta z$ ($\mu$m)")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="small")
-    ax.set_title(title or "orbit around the static equilibrium")
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.12))
+    head = title or "orbit around the static equilibrium"
+    ax.set_title(head + (f"\n{speed_text(speed)}" if speed is not None else ""),
+                 fontsize="medium")
     return fig
 
 
 def spectrum_figure(t: np.ndarray, signal: np.ndarray, speed: float, title: str = "",
-                    max_order: float = 5.5, marks: tuple[int, ...] = (1, 2, 3)) -> Figure:
+                    max_order: float = 5.5, marks: tuple[int, ...] = (1, 2, 3),
+                    floor: float = 1e-9) -> Figure:
     """Amplitude spectrum of a settled signal (fig. 8b), frequency in multiples of the speed,
-    with the 1X, 2X and 3X lines marked.  ``signal`` is sampled uniformly at ``t`` over whole
-    revolutions (use the last revolutions of a transient, or one period of an orbit)."""
-    fig = Figure(figsize=(6.4, 3.6), layout="constrained")
+    with the 1X, 2X and 3X lines marked.  ``signal`` (m) is sampled uniformly at ``t`` over
+    whole revolutions (use the last revolutions of a transient, or one period of an orbit).
+
+    The spectrum is discrete: each FFT bin is a stem (not a line joining them) whose height
+    is its zero-to-peak amplitude, 2 |FFT| / n, in micrometres on a log scale; bins below
+    ``floor`` times the largest are left out (the FFT of a periodic orbit's samples has
+    exact zeros).  The title gives the speed in rad/s and rpm.
+    """
+    fig = Figure(figsize=(7, 3.8), layout="constrained")
     ax = fig.add_subplot()
     n = signal.size
     dt = t[1] - t[0]
     amp = 2 * np.abs(np.fft.rfft(signal)) / n
     order = np.fft.rfftfreq(n, dt) * 2 * np.pi / speed
     keep = (order > 0) & (order <= max_order)
-    ax.semilogy(order[keep], 1e6 * np.maximum(amp[keep], 1e-30), "o-", ms=3, lw=0.8)
+    a = 1e6 * amp[keep]
+    top = float(a.max()) if a.size else 0.0
+    shown = a > floor * top if top > 0 else np.zeros(a.shape, dtype=bool)
+    ax.set_yscale("log")
+    if np.any(shown):
+        lo = float(a[shown].min())
+        bottom = 10 ** np.floor(np.log10(lo) - 0.5)
+        ax.vlines(order[keep][shown], bottom, a[shown], color="C0", lw=1.2, gid="stems")
+        ax.plot(order[keep][shown], a[shown], "o", color="C0", ms=4, gid="stem-heads",
+                label="FFT bin, 0-pk")
+        ax.set_ylim(bottom, 3 * top)
     for m in marks:
-        ax.axvline(m, color="C3", lw=0.8, ls="--")
-        ax.annotate(f"{m}X", (m, ax.get_ylim()[1]), ha="center", va="bottom", fontsize="small",
-                    color="C3", annotation_clip=False)
-    ax.set_xlabel("frequency / spin speed")
-    ax.set_ylabel(r"amplitude ($\mu$m)")
-    ax.set_title(title or "spectrum", pad=14)
+        ax.axvline(m, color="C3", lw=0.8, ls="--", zorder=0)
+        ax.annotate(f"{m}X", (m, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(0, 2), textcoords="offset points", ha="center", va="bottom",
+                    fontsize="small", color="C3", annotation_clip=False)
+    ax.set_xlim(0, max_order)
+    ax.set_xlabel("frequency / spin speed (order, X)")
+    ax.set_ylabel(r"amplitude 0-pk ($\mu$m)")
+    ax.set_title(f"{title or 'spectrum'}, {speed_text(speed)}", pad=16, fontsize="medium")
     ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize="small", loc="upper right")
     return fig
 
 
-def evolution_figure(t: np.ndarray, y: np.ndarray, title: str = "") -> Figure:
-    """The evolution of a response from its initial condition (fig. 9): displacement
-    history, in micrometres, with its running envelope per revolution."""
-    fig = Figure(figsize=(7.5, 3.4), layout="constrained")
-    ax = fig.add_subplot()
-    ax.plot(t, 1e6 * y, lw=0.6)
+def evolution_figure(t: np.ndarray, y: np.ndarray, title: str = "",
+                     speed: float | None = None, detail_revolutions: int = 3) -> Figure:
+    """The evolution of a response from its initial condition (fig. 9), in micrometres.
+
+    Left, the whole run as its envelope per revolution (the largest and smallest value in
+    each revolution: hundreds of revolutions drawn as a trace are a solid band); right, the
+    last ``detail_revolutions`` revolutions in detail (shaded on the left).  Needs the spin
+    ``speed`` (rad/s) for the revolutions (without it, windows of 1/100 of the run and the
+    last 3 % in detail); the title gives it in rad/s and rpm, after ``title`` (which should
+    name the station, the method and the film model).
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    fig = Figure(figsize=(10, 4.2), layout="constrained")
+    grid = fig.add_gridspec(1, 3)
+    ax = fig.add_subplot(grid[0, :2])
+    dx = fig.add_subplot(grid[0, 2], sharey=ax)
+    span = float(t[-1] - t[0]) if t.size > 1 else 0.0
+    if speed is not None and speed > 0:
+        T = 2 * np.pi / speed
+        detail = detail_revolutions * T
+    else:
+        T = span / 100 if span > 0 else 1.0
+        detail = 0.03 * span
+    # whole windows only (a partial last one would draw a false drop at the end)
+    whole = max(int(np.floor(span / T * (1 + 1e-9))), 1) if span > 0 else 1
+    edges = np.minimum(np.searchsorted(t, t[0] + T * np.arange(whole + 1)), t.size - 1)
+    start, stop = edges[:-1], np.maximum(edges[1:], edges[:-1])
+    hi = 1e6 * np.array([y[a:b + 1].max() for a, b in zip(start, stop, strict=True)])
+    lo = 1e6 * np.array([y[a:b + 1].min() for a, b in zip(start, stop, strict=True)])
+    mid = 0.5 * (t[start] + t[stop])
+    each = "each revolution" if speed else "each window"
+    if start.size <= 40:  # a short run: its trace is readable too
+        ax.plot(t, 1e6 * y, "-", color="0.55", lw=0.6, gid="trace", label="trace")
+    ax.fill_between(mid, lo, hi, color="C0", alpha=0.2, lw=0, gid="envelope",
+                    label=f"envelope: max and min of {each}")
+    ax.plot(mid, hi, "-", color="C0", lw=1.0, gid="envelope-max")
+    ax.plot(mid, lo, "-", color="C0", lw=1.0, gid="envelope-min")
+    t0 = t[-1] - detail
+    ax.axvspan(t0, t[-1], color="C1", alpha=0.2, lw=0, label="shown in detail (right)")
     ax.set_xlabel("t (s)")
     ax.set_ylabel(r"$\Delta y$ ($\mu$m)")
-    ax.set_title(title or "evolution from the initial condition")
+    ax.set_title("envelope of the whole run", fontsize="medium")
     ax.grid(alpha=0.3)
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
+    keep = t >= t0 - 1e-12 * max(span, 1.0)
+    dx.plot(t[keep], 1e6 * y[keep], "-", color="C1", lw=1.0, gid="detail")
+    dx.set_xlabel("t (s)")
+    dx.set_title(f"last {detail_revolutions} revolutions" if speed else "end of the run",
+                 fontsize="medium")
+    dx.grid(alpha=0.3)
+    dx.tick_params(labelleft=False)
+    head = title or "evolution from the initial condition"
+    fig.suptitle(head + (f", {speed_text(speed)}" if speed is not None else ""))
     return fig
 
 
@@ -331,79 +470,202 @@ def journal_locus_figure(table: object, clearance: float) -> Figure:
     return fig
 
 
+def _offset_text(m: Any) -> str:
+    """A misalignment's nonzero offsets, parallel and angular on their own lines:
+    "y 1 mm, z -0.03 mm" / "rot_y 0.2 mrad"."""
+    par = [f"{n} {1e3 * v:.3g} mm" for n, v in zip("yz", m.parallel, strict=True) if v]
+    ang = [f"{n} {1e3 * v:.3g} mrad" for n, v in zip(("rot_y", "rot_z"), m.angular,
+                                                     strict=True) if v]
+    return "\n".join(", ".join(part) for part in (par, ang) if part)
+
+
+def _levels(xs: list[float], texts: list[str], per_point: float) -> list[int]:
+    """A level for each label centred at ``xs`` (0: lowest) such that the labels of one
+    level do not overlap; their widths estimated from the longest line at 5 points a
+    character (small font), ``per_point`` data units a point."""
+    half = [0.55 * 5.0 * max(len(line) for line in t.split("\n")) * per_point for t in texts]
+    ends: list[float] = []
+    out = [0] * len(xs)
+    for i in np.argsort(xs, kind="stable"):
+        lev = next((k for k, end in enumerate(ends) if xs[i] - half[i] > end), len(ends))
+        if lev == len(ends):
+            ends.append(-np.inf)
+        ends[lev] = xs[i] + half[i]
+        out[int(i)] = lev
+    return out
+
+
 def rotor_figure(rotor: object) -> Figure:
-    """A drawing of the finite element model (the paper's fig. 6): shaft elements by
-    diameter, coupling halves and springs, disks, supports and oil-film bearings, nodes."""
+    """A drawing of the finite element model (the paper's fig. 6).
+
+    Shaft elements (light grey) and coupling hubs (grey) by diameter, the nodes as dots, and
+    every component in the package's symbols (:mod:`rotorcas.plot_symbols`, explained in one
+    legend): disks with their mass, point masses, oil-film bearings (a ring round the shaft),
+    rigid supports and springs (below the shaft), couplings, each unbalance as an arrow with
+    its me (kg m) and each misalignment where the driven shaft starts with its offsets.
+    """
     model = rotor.model  # type: ignore[attr-defined]
-    fig = Figure(figsize=(9, 3.2), layout="constrained")
+    r: Any = rotor
+    fig = Figure(figsize=(11, 3.8), layout="constrained")
     ax = fig.add_subplot()
-    for s in rotor.shafts:  # type: ignore[attr-defined]
-        st = np.asarray(s.stations)
-        ax.fill_between(st, -s.diameter / 2, s.diameter / 2, color="0.75", lw=0)
-    for c in rotor.couplings:  # type: ignore[attr-defined]
+    for s in r.shafts:
+        ax.fill_between(np.asarray(s.stations), -s.diameter / 2, s.diameter / 2, color="0.82", lw=0)
+    dmax = max([s.diameter for s in r.shafts] + [0.02])
+    for c in r.couplings:
         xm = c.x + c.length / 2
-        for a, b in ((c.x, xm), (xm, c.x_end)):
-            ax.fill_between([a, b], -c.diameter / 2, c.diameter / 2, color="0.45", lw=0)
-        ax.plot([xm, xm], [-c.diameter / 2, c.diameter / 2], "w-", lw=2)
-        ax.annotate("coupling", (xm, c.diameter / 2), ha="center", va="bottom", fontsize="small")
-    dmax = max([s.diameter for s in rotor.shafts] + [0.02])  # type: ignore[attr-defined]
-    for dk in rotor.disks:  # type: ignore[attr-defined]
-        h = max(2.5 * dmax, 0.04)
-        ax.fill_between([dk.x - 0.004, dk.x + 0.004], -h, h, color="C0")
-        ax.annotate(f"{dk.mass:g} kg", (dk.x, h), ha="center", va="bottom", fontsize="small")
-    for sp in rotor.supports:  # type: ignore[attr-defined]
-        ax.plot([sp.x], [-1.6 * dmax], "k^" if sp.kind == "pinned" else "ks", ms=9)
-        ax.annotate(sp.kind, (sp.x, -2.4 * dmax), ha="center", va="top", fontsize="small")
-    for b in rotor.bearings:  # type: ignore[attr-defined]
-        ax.plot([b.x, b.x], [-1.3 * dmax, 1.3 * dmax], "C3-", lw=5, alpha=0.6)
-        ax.annotate("oil film", (b.x, 1.4 * dmax), ha="center", va="bottom", fontsize="small",
-                    color="C3")
-    ax.plot(model.x, np.zeros_like(model.x), "k.", ms=4)
+        gap = 0.06 * c.length
+        for lo, hi in ((c.x, xm - gap), (xm + gap, c.x_end)):
+            ax.fill_between([lo, hi], -c.diameter / 2, c.diameter / 2, color="0.6", lw=0)
+    where = sym.rotor_stations(r)
+    ax.plot(model.x, np.zeros_like(model.x), ".", color="k", ms=3, label="node", gid="nodes")
+    sym.draw(ax, "disk", where.get("disk", []), 0.0, scale=4.0)
+    sym.draw(ax, "point_mass", where.get("point_mass", []), 0.0)
+    sym.draw(ax, "bearing", where.get("bearing", []), 0.0, scale=2.4)
+    sym.draw(ax, "coupling", where.get("coupling", []), 0.0, scale=1.5)
+    for kind in ("clamped", "pinned", "spring"):
+        sym.draw(ax, kind, where.get(kind, []), -2.2 * dmax, scale=1.2)
+    for dk in r.disks:
+        ax.annotate(f"{dk.mass:g} kg", (dk.x, -1.5 * dmax), ha="center", va="top",
+                    fontsize="small", color=sym.SYMBOLS["disk"].color)
+    tip = 2.7 * dmax
+    span = float(model.x.max() - model.x.min()) or 1.0
+    per_point = 1.05 * span / (0.78 * 72 * fig.get_figwidth())
+    labels = [f"me = {np.format_float_scientific(u.me, precision=3, trim='-')} kg m"
+              for u in r.unbalances]
+    levels = _levels([u.x for u in r.unbalances], labels, per_point)
+    # room above for stacked labels: 11 points a level, the axes about 200 points high
+    top = 4.2 * dmax + max(levels, default=0) * 11 * 7.4 * dmax / 200
+    for u, text, lev in zip(r.unbalances, labels, levels, strict=True):
+        ax.annotate("", xy=(u.x, tip), xytext=(u.x, 1.3 * dmax),
+                    arrowprops={"arrowstyle": "-|>", "color": sym.SYMBOLS["unbalance"].color,
+                                "lw": 1.4})
+        ax.annotate(text, (u.x, tip), xytext=(0, 7 + 11 * lev), textcoords="offset points",
+                    ha="center", va="bottom", fontsize="small",
+                    color=sym.SYMBOLS["unbalance"].color, gid="unbalance-label")
+    sym.draw(ax, "unbalance", [u.x for u in r.unbalances], tip)
+    ends = {round(c.x, 9): c for c in r.couplings}
+    mis = []
+    for m in r.misalignments:
+        text = _offset_text(m)
+        if not text:
+            continue
+        c = ends.get(round(m.x, 9))
+        xe = c.x_end if c is not None else m.x
+        h = max(c.diameter / 2 if c is not None else 0.0, 0.5 * dmax) + 0.5 * dmax
+        mis.append((xe, h, text))
+    levels = _levels([p[0] for p in mis], [p[2] for p in mis], per_point)
+    for (xe, h, text), lev in zip(mis, levels, strict=True):
+        ax.annotate(text, (xe, h), xytext=(0, 8 + 22 * lev), textcoords="offset points",
+                    ha="center", va="bottom", fontsize="small",
+                    color=sym.SYMBOLS["misalignment"].color, gid="misalignment-label")
+    if mis:
+        sym.draw(ax, "misalignment", [p[0] for p in mis], [p[1] for p in mis])
     ax.set_xlabel("x (m)")
     ax.set_yticks([])
     ax.set_title(f"finite element model: {model.n_nodes} nodes, {model.n_dofs} DOFs, "
                  f"{model.T.shape[1]} after the constraints")
-    ax.set_ylim(-4 * dmax, 4 * dmax)
+    ax.set_ylim(-3.2 * dmax, top)
+    # the legend's symbols at their common size (the drawing's are scaled to the shaft)
+    node = Line2D([], [], ls="none", marker=".", color="k", ms=3, label="node")
+    ax.legend(handles=[node, *sym.handles(where)], loc="upper left",
+              bbox_to_anchor=(1.01, 1.0), fontsize="small", title="components",
+              title_fontsize="small", labelspacing=1.0, borderpad=0.8)
     return fig
 
 
 def static_figure(eq: Any) -> Figure:
-    """The static equilibrium (:class:`~rotorcas.equilibrium.StaticSolution`): the shaft
-    line's deflection in y and z along x, with the rigid supports and the oil-film bearings
-    marked, and every journal's centre inside its clearance circle (in clearances, so that
-    bearings of different clearance share one circle)."""
+    """The static equilibrium (:class:`~rotorcas.equilibrium.StaticSolution`).
+
+    Left: the shaft line's deflection in y and z along x (micrometres), with the rigid
+    supports, the journals (their y and z) and each misaligned coupling's step in the
+    package's symbols (:mod:`rotorcas.plot_symbols`); the step, which can set a scale of
+    hundreds of micrometres, is labelled with its offset.  Right: the journals on their own
+    axis, each centre in its clearance circle, in micrometres (in clearances when the
+    clearances differ by more than a factor 2, so that they share one circle), so that a
+    journal's few micrometres can be read whatever the misalignment.
+    """
     model = eq.model
-    D = eq.displacements.reshape(-1, 4)
-    fig = Figure(figsize=(10, 3.8), layout="constrained")
+    D = 1e6 * eq.displacements.reshape(-1, 4)
+    fig = Figure(figsize=(11, 4.6), layout="constrained")
     grid = fig.add_gridspec(1, 3)
     ax = fig.add_subplot(grid[0, : 2 if eq.bearings else 3])
-    ax.plot(model.x, 1e6 * D[:, 0], "C0.-", ms=3, label="y")
-    ax.plot(model.x, 1e6 * D[:, 1], "C1.-", ms=3, label="z")
-    for r in eq.reactions:
-        ax.plot([r.x], [0.0], "k^" if r.kind == "pinned" else "ks", ms=7)
-    for b in eq.bearings:
-        ax.axvline(b.x, color="C3", lw=4, alpha=0.3)
+    ax.plot(model.x, D[:, 0], "C0.-", ms=3, label="y", gid="y")
+    ax.plot(model.x, D[:, 1], "C1.-", ms=3, label="z", gid="z")
+    for kind in ("clamped", "pinned"):
+        sym.draw(ax, kind, [r.x for r in eq.reactions if r.kind == kind], 0.0)
+    if eq.bearings:
+        sym.draw(ax, "bearing", [b.x for b in eq.bearings for _ in (0, 1)],
+                 [1e6 * v for b in eq.bearings for v in (b.y, b.z)], label="journal (y, z)")
+    # each misaligned coupling: a marker on each step of the line (the driven shaft's first
+    # node and the coupling's right node share a station), its offsets in one label
+    steps = []
+    names = ("y", "z", "rot_y", "rot_z")
+    for i, c in enumerate(model.couplings):
+        sel = np.asarray(model.tie_coupling) == i
+        off = dict(zip([names[d % 4] for d in np.asarray(model.ties)[sel, 0]],
+                       np.asarray(model.offsets)[sel], strict=True))
+        if not any(v != 0.0 for v in off.values()):
+            continue
+        jump = D[c.right, :2] - D[c.driven, :2]
+        mids = [float(D[c.right, j] + D[c.driven, j]) / 2 for j in (0, 1)]
+        at = [mids[j] for j in (0, 1) if off.get("yz"[j], 0.0) != 0.0] or [mids[0]]
+        parts = [f"{n} {1e6 * off[n]:+.4g} $\\mu$m" for n in ("y", "z") if off.get(n)]
+        parts += [f"{n} {1e3 * off[n]:+.3g} mrad" for n in ("rot_y", "rot_z") if off.get(n)]
+        target = mids[int(np.argmax(np.abs(jump)))] if parts[0][0] in "yz" else at[0]
+        steps.append((float(model.x[c.driven]), at, target, parts))
+    if steps:
+        sym.draw(ax, "misalignment", [p[0] for p in steps for _ in p[1]],
+                 [y for p in steps for y in p[1]], label="misaligned coupling (step)")
+        left, right = float(model.x.min()), float(model.x.max())
+        lo, hi = float(np.min(D[:, :2])), float(np.max(D[:, :2]))
+        ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.3 * (hi - lo))  # room for the labels
+        for xc, _, target, parts in steps:
+            where = (xc - left) / (right - left) if right > left else 0.5
+            ax.annotate("coupling offset\n" + ", ".join(parts), (xc, target),
+                        xytext=(xc, 0.97), textcoords=("data", "axes fraction"),
+                        ha="left" if where < 0.15 else "right" if where > 0.85 else "center",
+                        va="top", fontsize="small", gid="step",
+                        color=sym.SYMBOLS["misalignment"].color,
+                        arrowprops={"arrowstyle": "->", "lw": 0.8,
+                                    "color": sym.SYMBOLS["misalignment"].color})
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xlabel("x (m)")
     ax.set_ylabel(r"static displacement ($\mu$m)")
-    ax.set_title(f"static equilibrium at {eq.speed:g} rad/s (red: oil films, black: supports)")
-    ax.legend(fontsize="small")
+    ax.set_title(f"static equilibrium at {speed_text(eq.speed)}", fontsize="medium")
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
     ax.grid(alpha=0.3)
     if eq.bearings:
-        jx = fig.add_subplot(grid[0, 2])
-        phi = np.linspace(0, 2 * np.pi, 200)
-        jx.plot(np.cos(phi), np.sin(phi), "k-", lw=0.8)
-        clearances = {x: brg.clearance for _, x, brg in model.bearings}
-        for i, b in enumerate(eq.bearings):
-            c = clearances[b.x]
-            jx.plot([b.y / c], [b.z / c], "o", color=f"C{(i + 3) % 10}",
-                    label=f"x = {b.x:g} m, eps = {b.eccentricity:.3f}")
-        jx.plot([0], [0], "k+")
-        jx.set_aspect("equal")
-        jx.set_xlim(-1.1, 1.1)
-        jx.set_ylim(-1.1, 1.1)
-        jx.set_xlabel("journal y / clearance")
-        jx.set_ylabel("journal z / clearance")
-        jx.set_title("journal centres")
-        jx.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.0, 1.0))
+        _journal_axis(fig.add_subplot(grid[0, 2]), eq)
     return fig
+
+
+def _journal_axis(jx: Any, eq: Any) -> None:
+    """The journal centres in their clearance circles (the right of :func:`static_figure`)."""
+    clearances = {x: brg.clearance for _, x, brg in eq.model.bearings}
+    cs = [clearances[b.x] for b in eq.bearings]
+    micro = max(cs) <= 2 * min(cs)
+    phi = np.linspace(0, 2 * np.pi, 200)
+    one = len(eq.bearings) == 1
+    for c in sorted(set(cs)) if micro else [1.0]:
+        r = 1e6 * c if micro else 1.0
+        jx.plot(r * np.cos(phi), r * np.sin(phi), "k-", lw=0.8, gid="clearance")
+    for i, b in enumerate(eq.bearings):
+        scale = 1e6 if micro else 1.0 / clearances[b.x]
+        color = sym.SYMBOLS["bearing"].color if one else f"C{i % 10}"
+        sym.draw(jx, "bearing", [scale * b.y], [scale * b.z], color=color,
+                 markeredgecolor=color, gid=f"journal-{i}",
+                 label=f"x = {b.x:g} m: ({1e6 * b.y:.1f}, {1e6 * b.z:.1f}) $\\mu$m, "
+                       f"eps = {b.eccentricity:.3f}")
+    jx.plot([0], [0], "k+", ms=9, label="bearing centre", gid="centre")
+    lim = 1.1 * (1e6 * max(cs) if micro else 1.0)
+    jx.set_aspect("equal")
+    jx.set_xlim(-lim, lim)
+    jx.set_ylim(-lim, lim)
+    unit = r"($\mu$m)" if micro else "(clearances, -)"
+    jx.set_xlabel(f"journal y {unit}")
+    jx.set_ylabel(f"journal z {unit}")
+    what = (f"clearance {1e6 * cs[0]:.3g} $\\mu$m" if micro and len(set(cs)) == 1
+            else "clearance circles" if micro else "in clearances")
+    jx.set_title(f"journal centres ({what})", fontsize="medium")
+    jx.grid(alpha=0.3)
+    jx.legend(fontsize="x-small", loc="upper center", bbox_to_anchor=(0.5, -0.14))

@@ -142,6 +142,7 @@ def figure_kw(ctx: Context) -> dict[str, Any]:
     kw: dict[str, Any] = {"frequency_units": opts.frequency_units}
     if opts.shape_speed is not None:
         kw["speed"] = opts.shape_speed
+    kw["rotor"] = ctx.rotor  # the deflected shape draws its disks and springs
     return kw
 
 

@@ -217,20 +217,33 @@ class SimulationPresenter(Presenter):
         return {"t": sim.t, "q": sim.q}
 
     def figures(self, sim: Simulation, x: float | None = None, **kw: Any) -> dict[str, Any]:
-        from ..plot import evolution_figure, orbit_figure, spectrum_figure
+        """orbit_transient.png, spectrum_transient.png and evolution.png at the first journal
+        (or ``x``); each names the station, the speed, the method and the film model."""
+        from ..plot import (
+            evolution_figure,
+            nonlinearity_text,
+            orbit_figure,
+            spectrum_figure,
+            station_text,
+        )
 
         xs = _stations(sim)
         if x is None and not xs:
             return {}
         x0 = xs[0] if x is None else x
+        where = station_text(sim.system.model, x0)
+        model = f"{sim.method}, {nonlinearity_text(sim.system.nonlinearity)}"
         tt, dd = sim.resampled(x0)
+        last = "revolution" if sim.window == 1 else f"{sim.window} revolutions"
         return {
-            "orbit_transient": orbit_figure({"transient (last revolutions)": sim.orbit(x0)},
-                                            f"orbit at x = {x0:g} m (transient)"),
+            "orbit_transient": orbit_figure(
+                {f"transient: {model}, last {last}": sim.orbit(x0)},
+                f"orbit at {where}", speed=sim.speed),
             "spectrum_transient": spectrum_figure(
-                tt, dd[:, 0], sim.speed, f"Y spectrum at x = {x0:g} m (transient)"),
+                tt, dd[:, 0], sim.speed,
+                f"Y spectrum at {where}\ntransient ({model}), last {last}"),
             "evolution": evolution_figure(sim.t, sim.displacement(x0)[:, 0],
-                                          f"evolution at x = {x0:g} m"),
+                                          f"evolution at {where}: {model}", speed=sim.speed),
         }
 
 

@@ -61,21 +61,28 @@ class OrbitPresenter(Presenter):
 
     def figures(self, orb: PeriodicOrbit, x: float | None = None, transient: Any = None,
                 **kw: Any) -> dict[str, Any]:
-        """``transient``: a Simulation at the same speed, drawn over the orbit."""
-        from ..plot import orbit_figure, spectrum_figure
+        """orbit.png and spectrum.png at the first journal (or ``x``); ``transient``: a
+        Simulation at the same speed, drawn over the orbit.  The legend says which method
+        and film model drew each curve (a transient may use another model than the orbit),
+        the titles the station and the speed."""
+        from ..plot import nonlinearity_text, orbit_figure, spectrum_figure, station_text
 
         xs = _stations(orb)
         if x is None and not xs:
             return {}
         x0 = xs[0] if x is None else x
-        curves = {"periodic orbit": orb.orbit(x0)}
+        where = station_text(orb.system.model, x0)
+        model = f"{orb.method}, {nonlinearity_text(orb.system.nonlinearity)}"
+        curves = {f"periodic orbit: {model}": orb.orbit(x0)}
         if transient is not None and abs(transient.speed - orb.speed) < 1e-12:
-            curves["transient (last revolution)"] = transient.orbit(x0, revolutions=1)
+            curves[f"transient: {transient.method}, "
+                   f"{nonlinearity_text(transient.system.nonlinearity)}, last revolution"] = (
+                transient.orbit(x0, revolutions=1))
         return {
-            "orbit": orbit_figure(curves, f"orbit at x = {x0:g} m"),
+            "orbit": orbit_figure(curves, f"orbit at {where}", speed=orb.speed),
             "spectrum": spectrum_figure(orb.period * np.arange(256) / 256,
                                         orb.orbit(x0, 256)[:, 0], orb.speed,
-                                        f"Y spectrum at x = {x0:g} m (periodic)"),
+                                        f"Y spectrum at {where}\nperiodic orbit ({model})"),
         }
 
 

@@ -13,6 +13,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MultipleLocator
 
+from .. import plot_symbols as sym
 from ..units import from_rad_s, unit_label
 
 __all__ = ["api684_figure", "bode_figure", "deflected_shape_figure", "polar_figure"]
@@ -87,36 +88,45 @@ def polar_figure(result: Any, probes: Any = None, frequency_units: str = "rad/s"
     return fig
 
 
-def deflected_shape_figure(result: Any, speed: float, frequency_units: str = "rad/s") -> Figure:
-    """The 1X deflected shape at ``speed``: the orbit ellipses' major semi-axis along the
-    rotor (and minor, + forward, - backward), Y and Z amplitudes, and the rotor's bearings,
-    disks and supports."""
+def deflected_shape_figure(result: Any, speed: float, frequency_units: str = "rad/s",
+                           rotor: Any = None) -> Figure:
+    """The 1X deflected shape at ``speed`` (rad/s): the orbit ellipses' major semi-axis along
+    the rotor (and minor, + forward, - backward), Y and Z amplitudes.
+
+    Below the curves, the rotor's components in the package's symbols
+    (:mod:`rotorcas.plot_symbols`: one marker per kind in every figure): those the model
+    records (oil-film bearings, rigid supports, couplings, unbalances, misalignments), and
+    with ``rotor`` its disks, point masses and springs too.  One legend, outside the axes so
+    that it hides no marker, explains the curves and the components drawn (only those).
+    """
     u = unit_label(frequency_units)
     shape = result.deflected_shape(speed)
     f = result._factor
-    fig = Figure(figsize=(7.5, 4), layout="constrained")
+    fig = Figure(figsize=(9.5, 4.2), layout="constrained")
     ax = fig.add_subplot()
-    ax.plot(shape.x, 1e6 * f * shape.major, "-o", ms=3, color="C0", label="major semi-axis")
+    ax.plot(shape.x, 1e6 * f * shape.major, "-o", ms=3, color="C0", label="major semi-axis",
+            gid="major")
     ax.plot(shape.x, 1e6 * f * shape.minor, "--", color="C1",
-            label="minor semi-axis (+ forward, - backward)")
-    ax.plot(shape.x, 1e6 * f * np.abs(shape.Y), ":", color="C2", label="|Y|")
-    ax.plot(shape.x, 1e6 * f * np.abs(shape.Z), ":", color="C3", label="|Z|")
+            label="minor semi-axis\n(+ forward, - backward)", gid="minor")
+    ax.plot(shape.x, 1e6 * f * np.abs(shape.Y), ":", color="C2", label="|Y|", gid="Y")
+    ax.plot(shape.x, 1e6 * f * np.abs(shape.Z), ":", color="C3", label="|Z|", gid="Z")
     ax.axhline(0.0, color="0.5", lw=0.8)
-    model = result.model
     top = 1e6 * f * max(float(np.abs(shape.major).max()), 1e-30)
-    for node, x, _ in model.bearings:
-        ax.plot([x], [0], "s", color="C3", ms=9, alpha=0.6)
-    for node, x, kind in model.supports:
-        ax.plot([x], [0], "k^", ms=9)
-    for node, _, _ in model.unbalances:
-        ax.plot([model.x[node]], [0], "o", mfc="none", mec="k", ms=10)
-    ax.set_ylim(-0.35 * top, 1.15 * top)
+    where = (sym.rotor_stations(rotor) if rotor is not None
+             else sym.model_stations(result.model))
+    for kind in sym.KINDS:
+        if kind in where:
+            # the loads on a row of their own: an unbalance sits on a disk
+            row = -0.27 if kind in ("unbalance", "misalignment") else -0.13
+            sym.draw(ax, kind, where[kind], row * top)
+    ax.set_ylim(-0.38 * top, 1.12 * top)
     ax.set_xlabel("x (m)")
     ax.set_ylabel(f"amplitude {result.amplitude_kind} ($\\mu$m)")
-    ax.set_title(f"deflected shape at {from_rad_s(shape.speed, u):.5g} {u} "
-                 "(squares: oil films, triangles: supports, circles: unbalances)",
-                 fontsize="medium")
-    ax.legend(fontsize="small")
+    at = f"{from_rad_s(shape.speed, u):.5g} {u}"
+    if u != "rad/s":
+        at += f" ({shape.speed:.5g} rad/s)"
+    ax.set_title(f"1X deflected shape at {at}", fontsize="medium")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), labelspacing=0.8)
     ax.grid(alpha=0.3)
     return fig
 

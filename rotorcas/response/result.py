@@ -322,23 +322,25 @@ class UnbalanceResponse(Result):
     # -- output ---------------------------------------------------------------------------
     def plot(self, **kw: Any) -> dict[str, Any]:
         """Figures: "bode", "polar", "deflected_shape", "api684" (see
-        :mod:`rotorcas.response.figures`; ``frequency_units``, ``probes``, ``speed``)."""
+        :mod:`rotorcas.response.figures`; ``frequency_units``, ``probes``, ``speed``, and
+        ``rotor``: the deflected shape then draws its disks and springs too)."""
         from . import figures
 
         units = kw.pop("frequency_units", "rad/s")
         unit_label(units)
         probes = kw.pop("probes", None)
         speed = kw.pop("speed", None)
+        rotor = kw.pop("rotor", None)
         if kw:
             raise ModelError(f"plot: unknown options {sorted(kw)}; use frequency_units, "
-                             "probes, speed")
+                             "probes, speed, rotor")
         if speed is None:
             speed = (self.critical_speeds[0].speed if self.critical_speeds
                      else float(self.speeds[np.argmax(np.abs(self.response).max(axis=1))]))
         return {
             "bode": figures.bode_figure(self, probes, units),
             "polar": figures.polar_figure(self, probes, units),
-            "deflected_shape": figures.deflected_shape_figure(self, speed, units),
+            "deflected_shape": figures.deflected_shape_figure(self, speed, units, rotor=rotor),
             "api684": figures.api684_figure(self, units),
         }
 

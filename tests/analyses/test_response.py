@@ -165,8 +165,9 @@ def test_figure_options_reach_the_figures(tmp_path):
     ctx = Context(prob)
     resp = decl.run(ctx, prob.options("response"))
     kw = decl.figure_kw(ctx)
+    assert kw.pop("rotor") is ctx.rotor  # the deflected shape draws the disks
     assert kw == {"frequency_units": "rpm", "speed": pytest.approx(rc.rpm(5000.0), rel=1e-15)}
-    figs = resp.plot(**kw)
+    figs = resp.plot(**kw, rotor=ctx.rotor)
     assert "rpm" in figs["bode"].axes[-1].get_xlabel()
     np.testing.assert_allclose(resp.speeds, np.linspace(rc.rpm(2000.0), rc.rpm(8000.0), 7),
                                rtol=1e-15)

@@ -195,7 +195,7 @@ def test_plot_returns_named_figures(results):
     assert set(results["simulate"].plot(x=0.4745)) == {"orbit_transient",
                                                        "spectrum_transient", "evolution"}
     # the static figure draws the solution: the deflection in micrometres along the nodes
-    # and each journal centre in clearances
+    # and each journal centre in micrometres inside its clearance circle
     eq = results["static"]
     fig = eq.plot()["static"]
     shaft, journals = fig.axes
@@ -205,9 +205,12 @@ def test_plot_returns_named_figures(results):
     np.testing.assert_allclose(z_line.get_ydata(), 1e6 * eq.displacements[1::4], rtol=1e-15)
     b = eq.bearings[0]
     clearance = eq.model.bearings[0][2].clearance
-    marker = journals.lines[1]
+    marker = next(ln for ln in journals.lines if ln.get_gid() == "journal-0")
     np.testing.assert_allclose([marker.get_xdata()[0], marker.get_ydata()[0]],
-                               [b.y / clearance, b.z / clearance], rtol=1e-15)
+                               [1e6 * b.y, 1e6 * b.z], rtol=1e-15)
+    circle = next(ln for ln in journals.lines if ln.get_gid() == "clearance")
+    np.testing.assert_allclose(np.hypot(circle.get_xdata(), circle.get_ydata()),
+                               1e6 * clearance, rtol=1e-12)
     assert np.hypot(b.y, b.z) / clearance == pytest.approx(b.eccentricity, rel=1e-12)
 
 
