@@ -155,3 +155,41 @@ def assert_legend_explains(ax: Axes) -> None:
         if label not in entries:
             raise AssertionError(f"marker kind {label!r} is not in the legend of "
                                  f"{ax.get_title()!r} (entries: {sorted(entries)})")
+
+
+def drawable(fig: Figure) -> Figure:
+    """``fig`` with an Agg canvas, so that the checks can render it (the package builds its
+    figures without pyplot, on matplotlib's base canvas, which has no renderer)."""
+    if not hasattr(fig.canvas, "get_renderer"):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg(fig)
+    return fig
+
+
+def marker_points(ax: Axes) -> list[tuple[str, np.ndarray]]:
+    """(label, display coordinates (n, 2)) of every visible 2-D line artist of ``ax`` that
+    draws markers."""
+    out = []
+    for a in ax.lines:
+        if not (a.get_visible() and _has_marker(a)):
+            continue
+        xy = np.column_stack([np.atleast_1d(a.get_xdata()), np.atleast_1d(a.get_ydata())])
+        if xy.size:
+            out.append((a.get_label(), a.get_transform().transform(xy.astype(float))))
+    return out
+
+
+def assert_legend_hides_no_marker(ax: Axes) -> None:
+    """No marker drawn in ``ax`` lies under its legend (or a figure legend)."""
+    fig = ax.get_figure()
+    _render(fig)
+    boxes = [leg.get_window_extent(fig.canvas.get_renderer())
+             for leg in [ax.get_legend(), *fig.legends] if leg is not None]
+    for label, pts in marker_points(ax):
+        for box in boxes:
+            inside = ((pts[:, 0] > box.x0) & (pts[:, 0] < box.x1) & (pts[:, 1] > box.y0)
+                      & (pts[:, 1] < box.y1))
+            if np.any(inside):
+                raise AssertionError(f"the legend at {box.bounds} hides a marker of {label!r} "
+                                     f"at {pts[inside][0]}")
