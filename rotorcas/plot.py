@@ -333,16 +333,16 @@ def spectrum_figure(t: np.ndarray, signal: np.ndarray, speed: float, title: str 
         ax.vlines(order[keep][shown], bottom, a[shown], color="C0", lw=1.2, gid="stems")
         ax.plot(order[keep][shown], a[shown], "o", color="C0", ms=4, gid="stem-heads",
                 label="FFT bin, 0-pk")
-        ax.set_ylim(bottom, 3 * top)
+        ax.set_ylim(bottom, 10 * top)  # a decade above the largest for the order labels
     for m in marks:
         ax.axvline(m, color="C3", lw=0.8, ls="--", zorder=0)
         ax.annotate(f"{m}X", (m, 1.0), xycoords=("data", "axes fraction"),
-                    xytext=(0, 2), textcoords="offset points", ha="center", va="bottom",
-                    fontsize="small", color="C3", annotation_clip=False)
+                    xytext=(3, -3), textcoords="offset points", ha="left", va="top",
+                    fontsize="small", color="C3")
     ax.set_xlim(0, max_order)
     ax.set_xlabel("frequency / spin speed (order, X)")
     ax.set_ylabel(r"amplitude 0-pk ($\mu$m)")
-    ax.set_title(f"{title or 'spectrum'}, {speed_text(speed)}", pad=16, fontsize="medium")
+    ax.set_title(f"{title or 'spectrum'}, {speed_text(speed)}", fontsize="medium")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize="small", loc="upper right")
     return fig
