@@ -31,12 +31,15 @@ HARMONICS_FILM = orbit.harmonics(BEARING_X, 3).amplitude
 def main(out: Path | None = None) -> tuple[Path, Path]:
     out = output(out)
     fa = out / "fig8a_orbit.png"
-    orbit_figure({"Newmark, quadratic (eq. 29-31)": sim.orbit(BEARING_X, revolutions=1),
-                  "periodic orbit, full film": orbit.orbit(BEARING_X)},
-                 f"journal orbit at {SPEED:g} rad/s, 1 mm misalignment").savefig(fa, dpi=120)
+    orbit_figure({"transient: newmark, quadratic film model (eq. 29-31), last revolution":
+                  sim.orbit(BEARING_X, revolutions=1),
+                  "periodic orbit: fourier, full film forces": orbit.orbit(BEARING_X)},
+                 f"journal orbit at x = {BEARING_X:g} m, 1 mm misalignment",
+                 speed=SPEED).savefig(fa, dpi=120)
     t, d = sim.resampled(BEARING_X, revolutions=10)
     fb = out / "fig8b_spectrum.png"
-    spectrum_figure(t, d[:, 0], SPEED, "FFT of the journal's Y motion (last 10 revolutions)"
+    spectrum_figure(t, d[:, 0], SPEED, "FFT of the journal's Y motion\n"
+                    "transient (newmark, quadratic film model), last 10 revolutions"
                     ).savefig(fb, dpi=120)
     for name, h in (("quadratic", HARMONICS_QUADRATIC), ("film", HARMONICS_FILM)):
         print(f"{name:>9}: Y 1X..3X = " + ", ".join(f"{1e6 * a:.4g}" for a in h[:, 0]) + " um")

@@ -43,8 +43,8 @@ SETTLED_AFTER = _settled_after()
 def main(out: Path | None = None) -> Path:
     path = output(out) / "fig9_evolution.png"
     evolution_figure(sim.t, sim.displacement(BEARING_X)[:, 0],
-                     "journal Y motion from rest at the static equilibrium").savefig(path,
-                                                                                      dpi=120)
+                     "journal Y motion from rest at the static equilibrium: newmark, "
+                     "quadratic film model", speed=SPEED).savefig(path, dpi=120)
     print(f"settled (1X within 0.5 %) after {SETTLED_AFTER:.2f} s -> {path}")
     return path
 

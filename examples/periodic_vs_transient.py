@@ -36,12 +36,14 @@ SPEEDUP = T_TRANSIENT / T_PERIODIC
 def main(out: Path | None = None) -> tuple[Path, Path]:
     out = output(out)
     fa = out / "periodic_vs_transient_orbit.png"
-    orbit_figure({"transient, last revolution": sim.orbit(BEARING_X, revolutions=1),
-                  "periodic orbit": orbit.orbit(BEARING_X)},
-                 f"journal orbit, film model, {SPEED:g} rad/s").savefig(fa, dpi=120)
+    orbit_figure({"transient: newmark, full film forces, last revolution":
+                  sim.orbit(BEARING_X, revolutions=1),
+                  "periodic orbit: fourier, full film forces": orbit.orbit(BEARING_X)},
+                 f"journal orbit at x = {BEARING_X:g} m", speed=SPEED).savefig(fa, dpi=120)
     fb = out / "periodic_vs_transient_spectrum.png"
     spectrum_figure(orbit.period * np.arange(256) / 256, orbit.orbit(BEARING_X)[:, 0], SPEED,
-                    "Y spectrum of the periodic orbit").savefig(fb, dpi=120)
+                    "Y spectrum of the periodic orbit (fourier, full film forces)"
+                    ).savefig(fb, dpi=120)
     print(f"transient {T_TRANSIENT:.3f} s, periodic {1e3 * T_PERIODIC:.2f} ms "
           f"(x{SPEEDUP:.0f}); 1X..3X agree to {AGREEMENT:.2e}")
     return fa, fb
