@@ -314,7 +314,8 @@ def spectrum_figure(t: np.ndarray, signal: np.ndarray, speed: float, title: str 
     The spectrum is discrete: each FFT bin is a stem (not a line joining them) whose height
     is its zero-to-peak amplitude, 2 |FFT| / n, in micrometres on a log scale; bins below
     ``floor`` times the largest are left out (the FFT of a periodic orbit's samples has
-    exact zeros).  The title gives the speed in rad/s and rpm.
+    exact zeros).  The title gives the speed in rad/s and rpm after the first line of
+    ``title``.
     """
     fig = Figure(figsize=(7, 3.8), layout="constrained")
     ax = fig.add_subplot()
@@ -342,7 +343,9 @@ def spectrum_figure(t: np.ndarray, signal: np.ndarray, speed: float, title: str 
     ax.set_xlim(0, max_order)
     ax.set_xlabel("frequency / spin speed (order, X)")
     ax.set_ylabel(r"amplitude 0-pk ($\mu$m)")
-    ax.set_title(f"{title or 'spectrum'}, {speed_text(speed)}", fontsize="medium")
+    head, _, rest = (title or "spectrum").partition("\n")
+    ax.set_title(f"{head}, {speed_text(speed)}" + (f"\n{rest}" if rest else ""),
+                 fontsize="medium")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize="small", loc="upper right")
     return fig

@@ -64,6 +64,7 @@ def _readable(fc, fig, axes=None):
         fc.assert_units(ax, [n for n in ("x", "y") if n not in shared])
         fc.assert_legend_explains(ax)
         fc.assert_in_axes(fig, ax)
+    return fig
 
 
 def _legend(ax):
@@ -159,7 +160,7 @@ def test_orbit_says_which_model_drew_each_curve_and_the_speed(motions, figure_ch
     np.testing.assert_allclose(drawn.get_xdata()[:-1], 1e6 * orb.orbit(JOURNAL)[:, 0],
                                rtol=1e-12)
     # the transient alone says its model too
-    alone = sim.plot()["orbit_transient"].axes[0]
+    alone = _readable(figure_checks, sim.plot()["orbit_transient"]).axes[0]
     assert any("newmark" in t and "quadratic" in t for t in _legend(alone))
     assert speed_text(SPEED) in alone.get_title()
 
@@ -204,10 +205,12 @@ def test_spectrum_stems_are_the_zero_to_peak_amplitudes_of_a_known_signal(figure
     assert [a.get_text() for a in ax.texts] == ["1X", "2X", "3X"]
 
 
-def test_presented_spectra_name_the_model_and_the_speed(motions):
+def test_presented_spectra_name_the_model_and_the_speed(motions, figure_checks):
     sim, orb = motions
-    periodic = orb.plot()["spectrum"].axes[0].get_title()
-    transient = sim.plot()["spectrum_transient"].axes[0].get_title()
+    figs = orb.plot()["spectrum"], sim.plot()["spectrum_transient"]
+    for fig in figs:  # the long titles too stay inside the figure
+        _readable(figure_checks, fig)
+    periodic, transient = (fig.axes[0].get_title() for fig in figs)
     assert "fourier" in periodic and "full film forces" in periodic
     assert "newmark" in transient and "quadratic" in transient
     for title in (periodic, transient):
@@ -254,9 +257,10 @@ def test_a_short_evolution_draws_its_trace_too(figure_checks):
     assert _line(fig.axes[0], "envelope-max").get_xdata().size == 12
 
 
-def test_presented_evolution_names_the_model_and_the_speed(motions):
+def test_presented_evolution_names_the_model_and_the_speed(motions, figure_checks):
     sim, _ = motions
     fig = sim.plot()["evolution"]
+    _readable(figure_checks, fig)
     title = fig.get_suptitle()
     assert f"x = {JOURNAL:g} m (journal)" in title and "newmark" in title
     assert nonlinearity_text("quadratic") in title and speed_text(SPEED) in title
