@@ -335,6 +335,10 @@ def spectrum_figure(t: np.ndarray, signal: np.ndarray, speed: float, title: str 
         ax.plot(order[keep][shown], a[shown], "o", color="C0", ms=4, gid="stem-heads",
                 label="FFT bin, 0-pk")
         ax.set_ylim(bottom, 10 * top)  # a decade above the largest for the order labels
+        ax.legend(fontsize="small", loc="upper right")
+    else:  # a zero signal: nothing to draw on a log scale
+        ax.set_ylim(1e-6, 1.0)
+        ax.text(0.5, 0.5, "zero signal", transform=ax.transAxes, ha="center", va="center")
     for m in marks:
         ax.axvline(m, color="C3", lw=0.8, ls="--", zorder=0)
         ax.annotate(f"{m}X", (m, 1.0), xycoords=("data", "axes fraction"),
@@ -347,7 +351,6 @@ def spectrum_figure(t: np.ndarray, signal: np.ndarray, speed: float, title: str 
     ax.set_title(f"{head}, {speed_text(speed)}" + (f"\n{rest}" if rest else ""),
                  fontsize="medium")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize="small", loc="upper right")
     return fig
 
 
@@ -503,7 +506,7 @@ def rotor_figure(rotor: object) -> Figure:
 
     Shaft elements (light grey) and coupling hubs (grey) by diameter, the nodes as dots, and
     every component in the package's symbols (:mod:`rotorcas.plot_symbols`, explained in one
-    legend): disks with their mass, point masses, oil-film bearings (a ring round the shaft),
+    legend): disks and point masses with their mass, oil-film bearings (a ring round the shaft),
     rigid supports and springs (below the shaft), couplings, each unbalance as an arrow with
     its me (kg m) and each misalignment where the driven shaft starts with its offsets.
     """
@@ -530,6 +533,9 @@ def rotor_figure(rotor: object) -> Figure:
     for dk in r.disks:
         ax.annotate(f"{dk.mass:g} kg", (dk.x, -1.5 * dmax), ha="center", va="top",
                     fontsize="small", color=sym.SYMBOLS["disk"].color)
+    for pm in getattr(r, "point_masses", ()):
+        ax.annotate(f"{pm.mass:g} kg", (pm.x, -0.7 * dmax), ha="center", va="top",
+                    fontsize="small", color=sym.SYMBOLS["point_mass"].color)
     tip = 2.7 * dmax
     span = float(model.x.max() - model.x.min()) or 1.0
     per_point = 1.05 * span / (0.78 * 72 * fig.get_figwidth())

@@ -305,3 +305,19 @@ def test_model_of_a_crowded_train_keeps_its_labels_apart(figure_checks):
     assert mis == ["y -0.04 mm, z 0.02 mm\nrot_z -0.2 mrad",
                    "y 0.05 mm, z -0.03 mm\nrot_y 0.2 mrad"]
     assert len([t for t in ax.texts if t.get_gid() == "unbalance-label"]) == 4
+
+
+def test_model_draws_springs_and_point_masses(figure_checks):
+    rotor = rc.Rotor()
+    rotor.shaft(np.linspace(0.0, 0.6, 7), diameter=0.02)
+    rotor.disk(0.2, mass=10.0, Ip=0.1, Id=0.05)
+    rotor.spring(0.0, kyy=1e6, kzz=1e6)
+    rotor.spring(0.6, kyy=1e6, kzz=1e6)
+    rotor.point_mass(0.4, 1.5)
+    fig = _readable(figure_checks, rotor_figure(rotor), axes=[])
+    ax = fig.axes[0]
+    figure_checks.assert_legend_explains(ax)
+    np.testing.assert_allclose(_line(ax, "spring").get_xdata(), [0.0, 0.6])
+    np.testing.assert_allclose(_line(ax, "point_mass").get_xdata(), [0.4])
+    assert {"10 kg", "1.5 kg"} <= {t.get_text() for t in ax.texts}
+    assert not any("support" in t or "unbalance" in t for t in _legend(ax))
