@@ -311,16 +311,21 @@ def build_rotor(data: dict[str, Any], file: str = "<problem>", base: Path | None
             t = dict(t)
             if name == "bearing":
                 x, fit = t.pop("x"), t.pop("fit", None)
-                model = bearing_files.FILE_MODELS.get(t.get("model", bearing_files.DEFAULT_MODEL))
-                for key in schema.ranged(model) if model is not None else ():
+                model = t.get("model", bearing_files.DEFAULT_MODEL)
+                classes = (bearing_files.model_classes(model)
+                           if model in bearing_files.FILE_MODELS else ())
+                for cls, key in [(c, k) for c in classes for k in schema.ranged(c)]:
                     try:  # the model checks them too; here the message names the key
                         if key in t:
-                            schema.within(model, key, t[key], f"bearing {key}")
+                            schema.within(cls, key, t[key], f"bearing {key}")
                     except ModelError as exc:
                         raise where.error(_label(name, i), key, str(exc)) from None
                 try:
                     brg = bearing_files.from_table(t)
                     if fit is not None:
+                        if not callable(getattr(brg, "fitted", None)):
+                            raise ModelError(f"fit goes with a short or a finite film (model = "
+                                             f"{model!r} has no fitted form)")
                         path = Path(fit) if base is None else base / fit
                         brg = brg.fitted(fit_load_deflection(path))
                 except (ModelError, OSError, ValueError) as exc:

@@ -53,6 +53,7 @@ import numpy as np
 
 from .._validate import choice, finite, fmt
 from ..errors import ModelError
+from ..schema import INT, NUM, STR, param
 from .force_model import FilmForceModel
 
 __all__ = ["BEYOND", "TabulatedBearing"]
@@ -109,10 +110,15 @@ class TabulatedBearing(FilmForceModel):
     """
 
     base: Any
-    n_eps: int = 60
-    n_alpha: int = 72
-    eps_min: float = 0.0
-    beyond: str = "refuse"
+    n_eps: int = param(60, kind=INT, help="tabulated: grid points in the eccentricity ratio, "
+                                          "clustered towards eps_max")
+    n_alpha: int = param(72, kind=INT, help="tabulated: grid points in the source angle over "
+                                            "a period")
+    eps_min: float = param(0.0, kind=NUM, help="tabulated: smallest tabulated eccentricity "
+                                               "ratio (0: the table includes the centre)")
+    beyond: str = param("refuse", kind=STR, help="tabulated: the force outside the table, "
+                        "refuse (NaN, which every solver rejects) or base (the finite film's, "
+                        "exact, but evaluated in every call: no time saved)")
     _table: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:

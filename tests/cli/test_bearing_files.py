@@ -16,6 +16,7 @@ import rotorcas as rc
 from rotorcas import schema
 from rotorcas.bearings import FILE_MODELS, KINDS
 from rotorcas.bearings import files as bearing_files
+from rotorcas.bearings.files import WRAPS
 from rotorcas.problem import COMPONENTS, NOTES
 
 ROTOR = """\
@@ -55,7 +56,11 @@ KIND_KEYS = {"cylindrical": {},
              "pocket": {"pocket_depth": 5e-5, "pocket_start": math.radians(45.0)},
              "three-lobe": {"preload": 0.3}, "three-lobe-offset": {"lobe_offset": 0.7}}
 MODEL_KEYS = {"short": {"nodes": 16},
-              "finite": {"grid": [24, 4], "cavitation": "reynolds", "lcp_iterations": 12}}
+              "finite": {"grid": [24, 4], "cavitation": "reynolds", "lcp_iterations": 12},
+              "tabulated": {"grid": [24, 4], "n_eps": 10, "n_alpha": 16}}
+# a table tabulates a cylindrical film (rotation invariance) and has no fitted form
+COMBOS = [(m, k, f) for m in FILE_MODELS for k in KINDS for f in (False, True)
+          if m not in WRAPS or (k == "cylindrical" and not f)]
 # states inside the bore (m, m/s) where the film forces are compared
 STATES = [(8e-6, -15e-6, 1e-3, -2e-3), (-12e-6, -20e-6, 0.0, 0.0), (20e-6, 5e-6, -1e-3, 0.0)]
 
@@ -104,9 +109,7 @@ def fit_csv(tmp_path_factory):
     return path
 
 
-@pytest.mark.parametrize("fitted", [False, True], ids=["plain", "fitted"])
-@pytest.mark.parametrize("kind", KINDS)
-@pytest.mark.parametrize("model", list(FILE_MODELS))
+@pytest.mark.parametrize("model, kind, fitted", COMBOS)
 def test_every_bearing_model_and_bore_kind_round_trips(tmp_path, fit_csv, model, kind, fitted):
     """load -> save (the rotor, written from its records) -> load gives an equal bearing,
     identical matrices and identical film forces."""
@@ -134,15 +137,17 @@ def test_every_bearing_model_and_bore_kind_round_trips(tmp_path, fit_csv, model,
     assert rc.problem.dumps(again, tmp_path / "out" / "r.toml") == saved.read_text()
 
 
-@pytest.mark.parametrize("kind", KINDS)
-@pytest.mark.parametrize("model", list(FILE_MODELS))
+@pytest.mark.parametrize("model, kind", sorted({(m, k) for m, k, _ in COMBOS}))
 def test_python_built_bearings_save(tmp_path, model, kind):
     """A bearing built in Python (defaults filled in by its validation) saves and loads equal."""
     rotor = rc.load_problem(_written(tmp_path, problem_text("short", "cylindrical", None))).rotor
     rotor.bearing_specs = ()
-    extra = {"grid": (24, 4)} if model == "finite" else {}
-    rotor.bearing(0.5, FILE_MODELS[model](kind, length=0.012, diameter=0.02, clearance=40e-6,
-                                          viscosity=0.025, **extra))
+    film = WRAPS.get(model, FILE_MODELS[model])
+    extra = {"grid": (24, 4)} if film is rc.FiniteBearing else {}
+    brg = film(kind, length=0.012, diameter=0.02, clearance=40e-6, viscosity=0.025, **extra)
+    if model in WRAPS:
+        brg = FILE_MODELS[model](brg, n_eps=10, n_alpha=16)
+    rotor.bearing(0.5, brg)
     again = rc.load_problem(rc.save_problem(rotor, tmp_path / "built.toml")).rotor
     assert_same_rotor(rotor, again)
 
@@ -155,7 +160,9 @@ def _written(tmp_path, text):
 
 def test_bearing_keys_are_the_film_models_fields():
     keys = COMPONENTS["bearing"]
-    fields = {f.name: f for cls in FILE_MODELS.values() for f in dataclasses.fields(cls)}
+    fields = {k: f for m in FILE_MODELS for k, f in bearing_files.declared(m).items()}
+    assert set(fields) == {f.name for c in (*FILE_MODELS.values(), *WRAPS.values())
+                           for f in dataclasses.fields(c) if f.name not in ("base", "_table")}
     angles = {f"{k}_deg" for k, f in fields.items() if f.metadata["unit"] == "rad"}
     assert angles == {"pocket_start_deg", "pocket_extent_deg", "lobe_start_deg"}
     assert set(keys) == {"x", "model", "fit", *fields, *angles}
@@ -164,8 +171,7 @@ def test_bearing_keys_are_the_film_models_fields():
     brg = bearing_files.from_table({"kind": "pocket", "length": 0.01, "diameter": 0.02,
                                   "clearance": 3e-5, "viscosity": 0.03, "pocket_start_deg": 45})
     assert brg.pocket_start == pytest.approx(math.pi / 4, rel=1e-15)
-    shared = set.intersection(*({f.name for f in dataclasses.fields(c)}
-                                for c in FILE_MODELS.values()))
+    shared = set.intersection(*(set(bearing_files.declared(m)) for m in FILE_MODELS))
     required = {k for k, (_, req) in keys.items() if req}
     assert required == {"x"} | {k for k in shared if fields[k].default is dataclasses.MISSING}
     assert required == {"x", "kind", "length", "diameter", "clearance", "viscosity"}
@@ -179,26 +185,49 @@ def test_bearing_keys_are_the_film_models_fields():
 def test_a_key_of_another_model_names_the_model_it_needs(tmp_path):
     text = problem_text("short", "cylindrical", None).replace("nodes = 16\n",
                                                               "grid = [24, 4]\n")
-    with pytest.raises(rc.ModelError, match=r"#1: grid needs model = 'finite' \(this table's "
-                                            r"model is 'short'\)"):
+    with pytest.raises(rc.ModelError, match=r"#1: grid needs model = 'finite' or model = "
+                                            r"'tabulated' \(this table's model is 'short'\)"):
         rc.load_problem(_written(tmp_path, text))
     text = problem_text("finite", "cylindrical", None) + "nodes = 8\n"
     with pytest.raises(rc.ModelError, match="nodes needs model = 'short'"):
         rc.load_problem(_written(tmp_path, text))
 
 
-def test_a_tabulated_bearing_says_it_has_no_file_form(tmp_path):
-    fin = rc.FiniteBearing("cylindrical", length=0.012, diameter=0.02, clearance=40e-6,
-                           viscosity=0.025, grid=(24, 4))
+def test_a_table_of_a_short_film_says_it_has_no_file_form(tmp_path):
+    short = rc.ShortBearing("cylindrical", length=0.012, diameter=0.02, clearance=40e-6,
+                            viscosity=0.025)
     rotor = rc.load_problem(_written(tmp_path, problem_text("short", "cylindrical", None))).rotor
     rotor.bearing_specs = ()
-    rotor.bearing(0.5, rc.bearings.TabulatedBearing(fin, n_eps=8, n_alpha=12))
-    with pytest.raises(rc.ModelError, match=r"a TabulatedBearing cannot be written to a problem "
-                                            r"file \(only ShortBearing and FiniteBearing"):
+    rotor.bearing(0.5, rc.bearings.TabulatedBearing(short, n_eps=8, n_alpha=12))
+    with pytest.raises(rc.ModelError, match=r"a TabulatedBearing of a ShortBearing cannot be "
+                                            r"written to a problem file \(model = 'tabulated' "
+                                            r"tabulates a FiniteBearing\)"):
         rc.save_problem(rotor, tmp_path / "t.toml")
 
 
-@pytest.mark.parametrize("model", list(FILE_MODELS))
+def test_a_tabulated_film_in_a_file(tmp_path):
+    """model = "tabulated": the table of the finite film the other keys describe, as built in
+    Python; its geometry ranges name the key; a bore it cannot tabulate and a fit are refused."""
+    text = problem_text("tabulated", "cylindrical", None)
+    tab = rc.load_problem(_written(tmp_path, text)).rotor.bearings[0].model
+    fin = rc.FiniteBearing("cylindrical", length=0.012, diameter=0.02, clearance=40e-6,
+                           viscosity=0.025, eps_max=0.95, grid=(24, 4))
+    assert tab == rc.bearings.TabulatedBearing(fin, n_eps=10, n_alpha=16)
+    np.testing.assert_array_equal(tab.function(*STATES[0], 300.0).full(),
+                                  rc.bearings.TabulatedBearing(fin, n_eps=10, n_alpha=16)
+                                  .function(*STATES[0], 300.0).full())
+    bad = text.replace("clearance = 40e-6", "clearance = 1e-9")
+    with pytest.raises(rc.ModelError, match=r"\[\[bearing\]\] #1 key 'clearance': bearing "
+                                            r"clearance=1e-09 m is outside"):
+        rc.load_problem(_written(tmp_path, bad))
+    with pytest.raises(rc.ModelError, match="TabulatedBearing needs a cylindrical-bore base"):
+        rc.load_problem(_written(tmp_path, problem_text("tabulated", "three-lobe", None)))
+    (tmp_path / "t.csv").write_text("eps,F\n")
+    with pytest.raises(rc.ModelError, match="fit goes with a short or a finite film"):
+        rc.load_problem(_written(tmp_path, problem_text("tabulated", "cylindrical", "t.csv")))
+
+
+@pytest.mark.parametrize("model", [m for m in FILE_MODELS if m not in WRAPS])
 @pytest.mark.parametrize("key", ["length", "diameter", "clearance", "viscosity"])
 def test_a_declared_range_is_what_python_the_file_and_the_reference_use(tmp_path, model, key):
     """One declaration of a film's physical range: the reference states it, the model
