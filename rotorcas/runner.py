@@ -40,7 +40,7 @@ from .errors import ConvergenceError, ModelError
 from .problem import Problem
 from .results import DPI, atomic_write_text, to_plain
 
-__all__ = ["ORDER", "ProgressBar", "run_problem"]
+__all__ = ["ORDER", "SLOW", "ProgressBar", "run_problem", "slow_film_hint"]
 
 ORDER = tuple(ANALYSES)
 
@@ -88,6 +88,39 @@ class ProgressBar:
             sys.stderr.write("\n")
         sys.stderr.flush()
         return True
+
+
+#: an analysis longer than this (s) on finite films gets a hint to tabulate them
+SLOW = 20.0
+
+
+def slow_film_hint(rotor: Any, analysis: str, wall: float) -> str:
+    """A line for an analysis that took longer than :data:`SLOW` seconds on finite films
+    (empty otherwise): their table is the faster model (cylindrical bores), a coarser grid
+    the other way.
+
+    >>> import rotorcas as rc
+    >>> r = rc.Rotor(); r.shaft([0.0, 0.5, 1.0], diameter=0.02)
+    >>> r.bearing(0.0, rc.FiniteBearing("cylindrical", length=0.02, diameter=0.02,
+    ...                                 clearance=3e-5, viscosity=0.03, grid=(24, 4)))
+    >>> slow_film_hint(r, "continuation", 82.0)[:58]
+    'hint: continuation took 1 min 22 s on the finite film at x'
+    >>> slow_film_hint(r, "continuation", 5.0)
+    ''
+    """
+    from .bearings import FiniteBearing
+
+    finite = [b for b in rotor.bearings if type(b.model) is FiniteBearing]
+    if wall < SLOW or not finite:
+        return ""
+    where = ", ".join(f"{b.x:g}" for b in finite)
+    films = "film" if len(finite) == 1 else "films"
+    cylindrical = all(b.model.kind == "cylindrical" for b in finite)
+    how = ('model = "tabulated" in its [[bearing]] table (rc.bearings.TabulatedBearing) '
+           "tabulates it once and makes long runs about 10x faster" if cylindrical else
+           "a coarser grid = [n_theta, n_axial] makes it faster (a table needs a "
+           "cylindrical bore)")
+    return f"hint: {analysis} took {duration(wall)} on the finite {films} at x = {where} m; {how}"
 
 
 def _read_summary(path: Path) -> dict[str, Any]:
@@ -276,6 +309,9 @@ def _run_all(problem: Problem, out: Path, todo: list[str], options: dict[str, An
         write()
         for line in decl.echo(result, sec):
             say(line)
+        hint = slow_film_hint(rotor, name, wall)
+        if hint:
+            say(hint)
         if holes:
             say(f"{name}: partial: {holes}")
         if stopped:

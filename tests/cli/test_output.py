@@ -102,3 +102,21 @@ def test_a_retired_choice_is_still_accepted_from_a_file():
     assert opts.approach == "reduced"  # identify() maps it to "nested" with a warning
     with pytest.raises(rc.ModelError, match="'nestd' is not one of 'nested', 'simultaneous'"):
         rc.analyses.ANALYSES["identify"].options.from_table({"approach": "nestd"})
+
+
+def test_a_slow_analysis_on_finite_films_prints_how_to_speed_it_up(tmp_path, capsys,
+                                                                   monkeypatch):
+    import rotorcas.runner as runner
+
+    text = (PROBLEMS / "sarkar2010_finite.toml").read_text().replace("grid = [48, 8]",
+                                                                     "grid = [24, 4]")
+    head = text.split("\n[static]", 1)[0]
+    problem = tmp_path / "finite.toml"
+    problem.write_text(head + "\n[static]\nspeed = 500.0\n")
+    monkeypatch.setattr(runner, "SLOW", 0.0)  # every analysis counts as slow
+    assert main(["run", str(problem), "--out", str(tmp_path / "out")]) == 0
+    hint = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("hint:")]
+    assert len(hint) == 1 and 'model = "tabulated"' in hint[0] and "x = 0.2205 m" in hint[0]
+    monkeypatch.setattr(runner, "SLOW", 3600.0)
+    assert main(["run", str(problem), "--out", str(tmp_path / "out2")]) == 0
+    assert "hint:" not in capsys.readouterr().out
