@@ -267,43 +267,60 @@ def evolution_figure(t: np.ndarray, y: np.ndarray, title: str = "") -> Figure:
 
 
 def response_curve_figure(branch: object, x: float, harmonics: tuple[int, ...] = (1, 2, 3),
-                          direction: int = 0) -> Figure:
+                          direction: int = 0, frequency_units: str = "rad/s") -> Figure:
     """Response curves of a continuation branch: amplitude of each harmonic at station ``x``
-    against speed, stable solid, unstable dashed, unknown stability (no Floquet multipliers,
-    ``stable`` None) dotted grey; bifurcations marked."""
+    against speed (in ``frequency_units``), stable solid, unstable dashed, unknown stability
+    (no Floquet multipliers, ``stable`` None) dotted grey; each bifurcation a black square
+    with its kind and speed, the label kept inside its axes (left of the point near the
+    right edge), and the marker kinds in a legend."""
+    u = unit_label(frequency_units)
     fig = Figure(figsize=(7, 2.6 * len(harmonics)), layout="constrained")
-    speeds = branch.speeds  # type: ignore[attr-defined]
+    speeds = from_rad_s(branch.speeds, u)  # type: ignore[attr-defined]
     stable = branch.stable  # type: ignore[attr-defined]
     unknown = np.array([v is None for v in stable], dtype=bool)
+    styles = {"stable": ("-", "C0", "stable"), "unstable": ("--", "C3", "unstable"),
+              "unknown": (":", "0.5", "stability unknown (no Floquet multipliers)")}
+    lo, hi = float(np.min(speeds)), float(np.max(speeds))
     for i, h in enumerate(harmonics):
         ax = fig.add_subplot(len(harmonics), 1, i + 1)
         amp = 1e6 * branch.amplitude(x, harmonic=h)[:, direction]  # type: ignore[attr-defined]
         for j in range(speeds.size - 1):
             if unknown[j] or unknown[j + 1]:
-                style, color, gid = ":", "0.5", "unknown"
+                gid = "unknown"
             elif stable[j] and stable[j + 1]:
-                style, color, gid = "-", "C0", "stable"
+                gid = "stable"
             else:
-                style, color, gid = "--", "C3", "unstable"
-            ax.plot(speeds[j : j + 2], amp[j : j + 2], style, color=color, lw=1.3, gid=gid)
+                gid = "unstable"
+            style, color, label = styles[gid]
+            ax.plot(speeds[j : j + 2], amp[j : j + 2], style, color=color, lw=1.3, gid=gid,
+                    label=label)
         for b in branch.bifurcations:  # type: ignore[attr-defined]
             k = min(b.after_point, speeds.size - 2)
-            a = np.interp(b.speed, sorted(speeds[k : k + 2]), amp[k : k + 2]
+            bs = from_rad_s(b.speed, u)
+            a = np.interp(bs, sorted(speeds[k : k + 2]), amp[k : k + 2]
                           if speeds[k] <= speeds[k + 1] else amp[k : k + 2][::-1])
-            ax.plot([b.speed], [a], "ks", ms=5)
-            ax.annotate(b.kind, (b.speed, a), textcoords="offset points", xytext=(4, 4),
-                        fontsize="x-small")
-        ax.set_ylabel(f"{h}X {'YZ'[direction]} ($\\mu$m)")
+            name = b.kind.replace("neimark-sacker", "Neimark-Sacker")
+            ax.plot([bs], [a], "ks", ms=5, gid="bifurcation", label=f"bifurcation ({name})")
+            # inside the axes: to the left of the point in the right third of the range
+            right = hi > lo and (bs - lo) / (hi - lo) > 0.66
+            ax.annotate(f"{name} {bs:.5g} {u}", (bs, a), textcoords="offset points",
+                        xytext=(-6 if right else 6, 6), ha="right" if right else "left",
+                        va="bottom", fontsize="x-small", annotation_clip=True)
+        ax.set_ylabel(f"{h}X {'YZ'[direction]} 0-pk ($\\mu$m)")
         ax.grid(alpha=0.3)
         if h > 1:
             ax.set_yscale("log")
-    ax.set_xlabel("spin speed (rad/s)")
-    key = "solid: stable, dashed: unstable"
-    if unknown.all():
-        key = "dotted grey: stability unknown (no Floquet multipliers)"
-    elif unknown.any():
-        key += ", dotted grey: unknown"
-    fig.suptitle(f"response at x = {x:g} m ({key})")
+        ax.margins(y=0.18)
+    # one legend for the figure: every line style and marker kind once
+    handles: dict[str, Any] = {}
+    for ax in fig.axes:
+        for ln in ax.lines:
+            handles.setdefault(ln.get_label(), ln)
+    fig.legend(list(handles.values()), list(handles), loc="outside lower center",
+               ncol=min(len(handles), 3), fontsize="small")
+    fig.axes[-1].set_xlabel(f"spin speed ({u})")
+    fig.suptitle(f"continuation: periodic-orbit harmonics at x = {x:g} m, "
+                 f"{'YZ'[direction]} direction", fontsize="medium")
     return fig
 
 

@@ -226,7 +226,7 @@ def _run_all(problem: Problem, out: Path, todo: list[str], options: dict[str, An
 
         return update
 
-    ctx = Context(problem, progress=progress)
+    ctx = Context(problem, progress=progress, planned=dict(options))
     for name in todo:
         decl = ANALYSES[name]
         if name in summary:  # an earlier run's section must not pass for this run's

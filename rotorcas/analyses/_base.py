@@ -371,6 +371,31 @@ class Context:
     progress: Callable[..., Any] | None = None
     #: the options each analysis ran with (its ``run`` records them; ``figure_kw`` reads them)
     options: dict[str, Any] = field(default_factory=dict)
+    #: the options of every analysis this run will do, validated before the first (the
+    #: runner sets them): the run's figure unit is read from them
+    planned: dict[str, Any] = field(default_factory=dict)
+
+    def frequency_units(self, stated: str | None) -> str:
+        """The speed unit of an analysis's figures: ``stated`` (its own ``frequency_units``,
+        from its table or flag) when given, otherwise the run's, so that the figures of one
+        run share one unit: the first ``frequency_units`` stated by an analysis of this run,
+        then by any other analysis table of the problem file, else "rad/s"."""
+        if stated is not None:
+            return stated
+        for opts in self.planned.values():
+            u = getattr(opts, "frequency_units", None)
+            if u is not None:
+                return str(u)
+        from ..units import unit_label
+
+        for table in (getattr(self.problem, "analyses", None) or {}).values():
+            u = table.get("frequency_units") if isinstance(table, Mapping) else None
+            if isinstance(u, str):
+                try:
+                    return unit_label(u)
+                except ModelError:  # that table's own check reports it when it runs
+                    continue
+        return "rad/s"
 
     @property
     def rotor(self) -> Any:

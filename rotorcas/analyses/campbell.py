@@ -8,30 +8,38 @@ from typing import Any
 
 import numpy as np
 
-from ..eigen.campbell import Campbell, campbell
+from ..eigen.campbell import DEFAULT_POINTS, Campbell, campbell, campbell_speeds
 from ..units import FREQUENCY_UNITS
 from ._base import SPEED, Analysis, Context, Options, option
-from ._common import check_speed_grid, speed_grid
+from ._common import check_speed_grid
 
 __all__ = ["ANALYSIS", "CampbellOptions"]
 
 
 @dataclass(frozen=True)
 class CampbellOptions(Options):
-    """Options of ``[campbell]`` / ``rotorcas campbell``."""
+    """Options of ``[campbell]`` / ``rotorcas campbell``.
 
-    speeds: tuple[float, ...] = option(help="spin speeds (with points: the first and last)",
-                                       unit="rad/s", ge=0, **SPEED, min_len=2, increasing=True)
-    points: int | None = option(None, help="this many speeds evenly from the first to the last",
+    ``speeds = [first, last]`` is an even grid of ``points`` speeds (default
+    :data:`~rotorcas.eigen.campbell.DEFAULT_POINTS`), as ``rc.campbell(rotor, (first, last))``
+    reads it; more than two speeds are the grid itself."""
+
+    speeds: tuple[float, ...] = option(help="spin speeds: [first, last] (with points) or the "
+                                       "grid itself (more than two)", unit="rad/s", ge=0,
+                                       **SPEED, min_len=2, increasing=True)
+    points: int | None = option(None, help="this many speeds evenly from the first to the last "
+                                f"(default {DEFAULT_POINTS} when two speeds are given)",
                                 ge=2, le=100_000)
     n_modes: int = option(8, help="branches tracked", ge=1, le=1000)
     order: float = option(1.0, help="critical speeds where frequency = order x speed", gt=0,
                           le=100)
-    frequency_units: str = option("rad/s", help="axes of the figure", choices=FREQUENCY_UNITS)
+    frequency_units: str | None = option(
+        None, help="axes of the figure (default: the unit another table of the file states, "
+        "else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
 
     def grid(self) -> np.ndarray:
         """The speeds the diagram is computed at, rad/s."""
-        return speed_grid(self.speeds, self.points)
+        return campbell_speeds(self.speeds, self.points)
 
     def check(self) -> None:
         check_speed_grid(self.speeds, self.points)
@@ -39,17 +47,19 @@ class CampbellOptions(Options):
 
 def run(ctx: Context, opts: CampbellOptions) -> Campbell:
     ctx.options["campbell"] = opts
-    return campbell(ctx.rotor, opts.grid(), n_modes=opts.n_modes, order=opts.order)
+    return campbell(ctx.rotor, opts.speeds, n_modes=opts.n_modes, order=opts.order,
+                    points=opts.points)
 
 
 def figure_kw(ctx: Context) -> dict[str, Any]:
     opts = ctx.options.get("campbell")
-    return {} if opts is None else {"frequency_units": opts.frequency_units}
+    return {} if opts is None else {"frequency_units": ctx.frequency_units(opts.frequency_units)}
 
 
 def echo(c: Campbell, summary: dict[str, Any]) -> list[str]:
+    # mode numbers are 1-based, as summary.json, campbell.csv and the figure give them
     lines = ["campbell: critical speeds " + ", ".join(
-        f"{x['speed_rad_s']:.1f} ({x['whirl']}"
+        f"{x['speed_rad_s']:.1f} (mode {x['mode']} {x['whirl']}"
         + (f", log dec {x['log_decrement']:.3g}" if x["log_decrement"] is not None else "")
         + ")" for x in summary["critical_speeds"])]
     for o in summary["instability_onset"]:

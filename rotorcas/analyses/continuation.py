@@ -8,6 +8,7 @@ from typing import Any
 
 from ..dynamics import NONLINEARITIES
 from ..periodic.continuation import Branch, continuation
+from ..units import FREQUENCY_UNITS
 from ._base import SPEED, Analysis, Context, OptionError, Options, option
 
 __all__ = ["ANALYSIS", "ContinuationOptions"]
@@ -34,6 +35,9 @@ class ContinuationOptions(Options):
                         lt=1)
     allow_partial: bool = option(False, help="a branch that stops before the end speed is a "
                                  "result (exit 0), not a failure (exit 3)")
+    frequency_units: str | None = option(
+        None, help="speed axis of the figure (default: the unit another table of the file "
+        "states, else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
 
     def check(self) -> None:
         if self.speeds[0] == self.speeds[1]:
@@ -50,6 +54,7 @@ class ContinuationOptions(Options):
     def kwargs(self) -> dict[str, Any]:
         kw = super().kwargs()
         kw.pop("allow_partial")  # the command's concern, not the solver's
+        kw.pop("frequency_units")  # the figure's
         return kw
 
 
@@ -71,12 +76,16 @@ def incomplete(br: Branch, opts: ContinuationOptions) -> str | None:
 
 
 def run(ctx: Context, opts: ContinuationOptions) -> Branch:
+    ctx.options["continuation"] = opts
     kw = opts.kwargs()
     speeds = kw.pop("speeds")
     return continuation(ctx.rotor, (speeds[0], speeds[1]),
                         progress=ctx.bar("continuation", start=speeds[0]), **kw)
 
 
+def figure_kw(ctx: Context) -> dict[str, Any]:
+    opts = ctx.options.get("continuation")
+    return {} if opts is None else {"frequency_units": ctx.frequency_units(opts.frequency_units)}
 
 
 def echo(br: Branch, s: dict[str, Any]) -> list[str]:
@@ -92,4 +101,4 @@ def echo(br: Branch, s: dict[str, Any]) -> list[str]:
 
 ANALYSIS = Analysis("continuation", ContinuationOptions, continuation, run,
                     help="follow the periodic orbit over speed: folds, period doubling, whirl",
-                    echo=echo, incomplete=incomplete)
+                    echo=echo, incomplete=incomplete, figure_kw=figure_kw)

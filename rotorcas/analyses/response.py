@@ -102,8 +102,9 @@ class ResponseOptions(Options):
     shape_speed: float | None = option(None, help="speed of the deflected-shape figure "
                                        "(default: the first response peak)", unit="rad/s",
                                        ge=0, **SPEED)
-    frequency_units: str = option("rad/s", help="speed axis of the figures",
-                                  choices=FREQUENCY_UNITS)
+    frequency_units: str | None = option(
+        None, help="speed axis of the figures (default: the unit another table of the file "
+        "states, else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
 
     def grid(self) -> np.ndarray:
         """The speeds the response is computed at, rad/s."""
@@ -139,7 +140,7 @@ def figure_kw(ctx: Context) -> dict[str, Any]:
     opts = ctx.options.get("response")
     if opts is None:
         return {}
-    kw: dict[str, Any] = {"frequency_units": opts.frequency_units}
+    kw: dict[str, Any] = {"frequency_units": ctx.frequency_units(opts.frequency_units)}
     if opts.shape_speed is not None:
         kw["speed"] = opts.shape_speed
     return kw

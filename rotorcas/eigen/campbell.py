@@ -4,6 +4,7 @@ and the speed where a branch loses its damping (the instability onset)."""
 from __future__ import annotations
 
 import itertools
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -28,16 +29,48 @@ from .modes import (
 )
 from .refine import refine_root
 
-__all__ = ["Campbell", "CampbellPresenter", "CriticalSpeed", "InstabilityOnset", "campbell"]
+__all__ = ["DEFAULT_POINTS", "Campbell", "CampbellPresenter", "CriticalSpeed",
+           "InstabilityOnset", "campbell", "campbell_speeds"]
+
+#: speeds of a Campbell diagram given as (first, last) without ``points`` (the function and
+#: the problem file's ``[campbell]`` table alike)
+DEFAULT_POINTS = 21
+
+
+class _Numbered:
+    """The one mode numbering: ``number`` (1-based) is what the command prints ("mode 3"),
+    summary.json's ``"mode"``, the figure's legend ("mode 3 F") and campbell.csv's column
+    ``mode3_rad_s``; ``index`` = number - 1 is the branch's column in the diagram's arrays
+    (``camp.frequencies[:, onset.index]``)."""
+
+    index: int
+
+    @property
+    def number(self) -> int:
+        """The mode number, 1-based, as printed (``index + 1``)."""
+        return self.index + 1
+
+    @property
+    def mode(self) -> int:
+        """Deprecated: the 0-based branch index (it read as a mode number one below the
+        printed one); use ``index`` (0-based column) or ``number`` (1-based, as printed)."""
+        warnings.warn(f"{type(self).__name__}.mode is the 0-based branch index {self.index} "
+                      f"while the output prints 'mode {self.number}': use .index for the "
+                      "column of the arrays or .number for the printed mode number",
+                      DeprecationWarning, stacklevel=2)
+        return self.index
 
 
 @dataclass(frozen=True)
-class CriticalSpeed:
+class CriticalSpeed(_Numbered):
     """A branch crossing the line frequency = order x speed, with the branch's log decrement
-    there (from the modes at that speed)."""
+    there (from the modes at that speed).
+
+    ``index`` is the branch's column in the diagram's arrays (0-based); ``number`` = index
+    + 1 is the mode number every output prints (see :class:`Campbell`)."""
 
     speed: float
-    mode: int
+    index: int
     whirl: str
     order: float
     frequency: float = float("nan")
@@ -45,15 +78,17 @@ class CriticalSpeed:
 
 
 @dataclass(frozen=True)
-class InstabilityOnset:
+class InstabilityOnset(_Numbered):
     """Where a tracked branch's damping ratio crosses zero (located by Brent's method on the
     branch's damping, not read off the speed grid).
 
+    ``index`` is the branch's column in the diagram's arrays (0-based); ``number`` = index
+    + 1 is the mode number every output prints ("mode 3 (forward) becomes unstable at ...").
     ``gains`` is True when the branch becomes stable at that speed (damping from negative to
     positive) instead of losing its stability."""
 
     speed: float
-    mode: int
+    index: int
     whirl: str
     frequency: float
     gains: bool = False
@@ -62,6 +97,11 @@ class InstabilityOnset:
 @dataclass(frozen=True, repr=False)
 class Campbell(Result):
     """Modal frequencies tracked over speed, with their damping.
+
+    Mode numbers are 1-based everywhere they are shown: branch j (column j of the arrays)
+    is "mode j + 1" in the printed lines, summary.json's ``"mode"``, the figure's legend and
+    campbell.csv's ``mode<j+1>_rad_s``; a critical speed or an onset carries both, as
+    ``index`` (j) and ``number`` (j + 1).
 
     Attributes
     ----------
@@ -106,18 +146,57 @@ def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return num / den
 
 
+def campbell_speeds(speeds: Any, points: int | None = None, units: str = "rad/s",
+                    key: str = "campbell speeds") -> np.ndarray:
+    """The speeds of a Campbell diagram, rad/s, as :func:`campbell` reads them.
+
+    Two speeds are the first and the last of an even grid of ``points`` (default
+    :data:`DEFAULT_POINTS`; ``points=2`` for the two speeds alone); more than two are the
+    grid itself, which ``points`` cannot go with.  Refused with a ModelError saying what to
+    give: fewer than two speeds, speeds that do not increase, ``points`` with a grid, or
+    ``points`` that is not an integer >= 2.
+    """
+    from ..units import speeds_to_rad_s
+
+    w = speeds_to_rad_s(speeds, units, key)
+    if w.ndim != 1 or w.size < 2:
+        raise ModelError(f"{key}: give (first, last) with points=, or a grid of more than two "
+                         f"increasing speeds; got {speeds!r}")
+    if points is not None:
+        if isinstance(points, bool) or not isinstance(points, int | np.integer) or points < 2:
+            raise ModelError(f"{key}: points={points!r} must be an integer >= 2 (the number of "
+                             "speeds from the first to the last)")
+        if w.size > 2:
+            raise ModelError(f"{key}: points={points} goes with (first, last) only, but "
+                             f"{w.size} speeds were given (a grid): drop points, or give the "
+                             "first and the last speed")
+    if np.any(np.diff(w) <= 0):
+        raise ModelError(f"{key} must increase: (first, last) with first < last, or a grid of "
+                         f"increasing values; got {speeds!r}")
+    if w.size == 2:
+        return np.linspace(w[0], w[1], DEFAULT_POINTS if points is None else int(points))
+    return w
+
+
 def campbell(
     rotor: Rotor,
     speeds: Any,
     n_modes: int = 8,
     order: float = 1.0,
     units: str = "rad/s",
+    points: int | None = None,
 ) -> Campbell:
     """Campbell diagram over ``speeds`` (in ``units``: "rad/s", "rpm" or "Hz"; results in
     rad/s) with critical speeds at ``order`` X and the stability of every branch.
 
+    ``speeds`` is either ``(first, last)``, a range of ``points`` even speeds (default
+    :data:`DEFAULT_POINTS` = 21, as a problem file's ``[campbell] speeds = [lo, hi]``), or an
+    array of more than two increasing speeds, the grid itself (then without ``points``).
+    The diagram of two speeds alone is ``points=2``.
+
     Branches are followed by maximum mode-shape correlation (MAC) between neighbouring
     speeds, so a forward and a backward branch keep their identity where they cross.
+    Branch j is "mode j + 1" wherever a mode number is shown (see :class:`Campbell`).
 
     Examples
     --------
@@ -129,12 +208,10 @@ def campbell(
     >>> camp = rc.campbell(rotor, np.linspace(0.0, 1000.0, 11), n_modes=2)
     >>> camp.frequencies.shape, camp.instability_onset
     ((11, 2), ())
+    >>> rc.campbell(rotor, (0.0, 1000.0), n_modes=2, points=6).speeds
+    array([   0.,  200.,  400.,  600.,  800., 1000.])
     """
-    from ..units import speeds_to_rad_s
-
-    speeds = speeds_to_rad_s(speeds, units, "campbell speeds")
-    if speeds.size < 2 or np.any(np.diff(speeds) <= 0):
-        raise ModelError("campbell speeds must be at least 2 increasing values")
+    speeds = campbell_speeds(speeds, points, units)
     for s in speeds:
         nonnegative("campbell speed", s)
     order = finite("order", order)
@@ -363,11 +440,11 @@ class CampbellPresenter(Presenter):
                 "critical_whirl": [x.whirl for x in c.critical_speeds],
                 "critical_speeds": [
                     {"speed_rad_s": x.speed, "speed_rpm": from_rad_s(x.speed, "rpm"),
-                     "mode": x.mode + 1, "whirl": x.whirl, "order": x.order,
+                     "mode": x.number, "whirl": x.whirl, "order": x.order,
                      "log_decrement": x.log_decrement} for x in c.critical_speeds],
                 "instability_onset": [
                     {"speed_rad_s": o.speed, "speed_rpm": from_rad_s(o.speed, "rpm"),
-                     "mode": o.mode + 1, "whirl": o.whirl, "frequency_rad_s": o.frequency,
+                     "mode": o.number, "whirl": o.whirl, "frequency_rad_s": o.frequency,
                      "becomes": "stable" if o.gains else "unstable"}
                     for o in c.instability_onset],
                 "stable": list(c.stable)})

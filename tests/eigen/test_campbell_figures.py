@@ -70,7 +70,7 @@ def test_campbell_figure_shows_the_damping_and_the_onset():
     onset = [ln for ln in ax.lines if ln.get_gid() == "onset"]
     assert len(onset) == len(camp.instability_onset) == 1
     np.testing.assert_allclose(onset[0].get_xdata()[0], rc.to_rpm(camp.instability_onset[0].speed))
-    j = camp.instability_onset[0].mode
+    j = camp.instability_onset[0].index
     bad = next(ln for ln in ax.lines if ln.get_gid() == f"unstable-{j}")
     np.testing.assert_allclose(bad.get_xdata(), rc.to_rpm(camp.speeds[camp.unstable[:, j]]))
     assert "rpm" in ax.get_xlabel() and "rpm" in ax.get_ylabel()

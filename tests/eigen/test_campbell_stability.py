@@ -76,7 +76,7 @@ def test_jeffcott_instability_onset_is_the_neimark_sacker_point():
     np.testing.assert_allclose(onset.speed, ns[0], rtol=1e-5)
     # the verdicts on every eigenvalue agree with the tracked branch
     assert list(camp.stable) == [bool(w < onset.speed) for w in camp.speeds]
-    j = onset.mode
+    j = onset.index
     np.testing.assert_array_equal(camp.unstable[:, j], camp.speeds > onset.speed)
     np.testing.assert_allclose(
         camp.log_decrements, 2 * np.pi * camp.damping_ratios / np.sqrt(1 - camp.damping_ratios**2),
@@ -124,3 +124,45 @@ def test_critical_speed_map_overlays_the_films():
                                rtol=0.2)
     eq = rc.static(rotor, speed=ws[2])
     np.testing.assert_allclose(film["kzz"][2], eq.bearings[0].K[1, 1], rtol=1e-8)
+
+
+def test_one_mode_numbering_in_the_results_the_summary_and_the_figure(tmp_path):
+    """The command said "mode 3 (forward) becomes unstable" where the result gave
+    ``mode=2``: ``number`` (1-based) is what every output shows, ``index`` the column."""
+    import json
+    import warnings
+
+    from rotorcas.cli import main
+    from rotorcas.plot import campbell_figure
+
+    problem = ROOT / "problems" / "jeffcott.toml"
+    camp = rc.campbell(rc.load_problem(problem).rotor, (100.0, 1200.0), points=23, n_modes=6)
+    onset = camp.instability_onset[0]
+    assert onset.number == onset.index + 1
+    # index: the branch's column (the whirling branch loses its damping there)
+    j = onset.index
+    assert camp.damping_ratios[0, j] > 0 > camp.damping_ratios[-1, j]
+    with pytest.warns(DeprecationWarning, match=r"\.index .* \.number"):
+        assert onset.mode == onset.index
+    out = tmp_path / "run"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)  # the runner reads no .mode
+        assert main(["campbell", str(problem), "--out", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())["campbell"]
+    assert s["instability_onset"][0]["mode"] == onset.number
+    assert [c["mode"] for c in s["critical_speeds"]] == [c.number for c in camp.critical_speeds]
+    # campbell.csv: column mode<number>_rad_s is the branch
+    import csv
+    rows = list(csv.DictReader((out / "campbell.csv").open()))
+    np.testing.assert_allclose([float(r[f"mode{onset.number}_rad_s"]) for r in rows],
+                               camp.frequencies[:, j], rtol=1e-9)
+    # the printed line
+    from rotorcas.analyses import ANALYSES
+    lines = ANALYSES["campbell"].echo(camp, s)
+    assert f"  mode {onset.number} (forward) becomes unstable at {onset.speed:.2f} rad/s" in \
+        lines[1]
+    assert f"(mode {camp.critical_speeds[0].number} " in lines[0]
+    # the figure's legend names branch j "mode j + 1"
+    fig = campbell_figure(camp)
+    line = next(ln for ln in fig.axes[0].lines if ln.get_gid() == f"line-{j}")
+    assert line.get_label().startswith(f"mode {onset.number} ")
