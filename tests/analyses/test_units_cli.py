@@ -175,3 +175,29 @@ def test_every_speed_option_takes_the_spellings():
                 assert key + suffix in decl.options.accepted_keys(), (name, key)
     assert "speed" in ANALYSES["static"].options.speed_keys()
     assert "operating_range" in ANALYSES["response"].options.speed_keys()
+
+
+def test_the_figures_of_one_run_share_the_unit_a_table_states():
+    """sarkar2010.toml asks for rpm in [response]: its Bode was in rpm and the continuation's
+    response curves in rad/s.  A table without frequency_units takes the run's unit."""
+    from rotorcas.analyses import ANALYSES, Context
+
+    sarkar = rc.load_problem(PROBLEMS / "sarkar2010.toml")
+    planned = {n: sarkar.options(n) for n in ("response", "continuation")}
+    ctx = Context(sarkar, planned=planned)
+    for name in ("response", "continuation"):
+        ctx.options[name] = planned[name]
+        assert ANALYSES[name].figure_kw(ctx)["frequency_units"] == "rpm"
+    # the continuation alone still follows the file's [response] table
+    alone = Context(sarkar, planned={"continuation": planned["continuation"]})
+    alone.options["continuation"] = planned["continuation"]
+    assert ANALYSES["continuation"].figure_kw(alone) == {"frequency_units": "rpm"}
+    # a table that states its own unit keeps it; a file that states none draws rad/s
+    own = sarkar.options("continuation", {"frequency_units": "Hz"})
+    alone.options["continuation"] = own
+    assert ANALYSES["continuation"].figure_kw(alone) == {"frequency_units": "Hz"}
+    jeff = rc.load_problem(PROBLEMS / "jeffcott.toml")
+    ctx = Context(jeff, planned={n: jeff.options(n) for n in ("campbell", "continuation")})
+    ctx.options.update(ctx.planned)
+    assert ANALYSES["campbell"].figure_kw(ctx) == {"frequency_units": "rad/s"}
+    assert ANALYSES["continuation"].figure_kw(ctx) == {"frequency_units": "rad/s"}
