@@ -315,7 +315,7 @@ def response_curve_figure(branch: object, x: float, harmonics: tuple[int, ...] =
     handles: dict[str, Any] = {}
     for ax in fig.axes:
         for ln in ax.lines:
-            handles.setdefault(ln.get_label(), ln)
+            handles.setdefault(str(ln.get_label()), ln)
     fig.legend(list(handles.values()), list(handles), loc="outside lower center",
                ncol=min(len(handles), 3), fontsize="small")
     fig.axes[-1].set_xlabel(f"spin speed ({u})")

@@ -99,6 +99,8 @@ class ResponseOptions(Options):
     nonlinearity: str = option("linear", help="linear: the receptance at each speed; "
                                "otherwise the 1X of the continued periodic orbit",
                                choices=NONLINEARITIES)
+    refine: bool = option(True, help="linear response: also solve around each peak (kept "
+                          "apart from the speeds asked for: smooth polar and Bode curves)")
     shape_speed: float | None = option(None, help="speed of the deflected-shape figure "
                                        "(default: the first response peak)", unit="rad/s",
                                        ge=0, **SPEED)
@@ -133,7 +135,8 @@ def run(ctx: Context, opts: ResponseOptions) -> UnbalanceResponse:
     rng = opts.operating_range
     return unbalance_response(rotor, opts.grid(), probes=probes, nonlinearity=opts.nonlinearity,
                               amplitude=opts.amplitude,
-                              operating_range=(rng[0], rng[1]) if rng is not None else None)
+                              operating_range=(rng[0], rng[1]) if rng is not None else None,
+                              refine=opts.refine)
 
 
 def figure_kw(ctx: Context) -> dict[str, Any]:
@@ -149,14 +152,18 @@ def figure_kw(ctx: Context) -> dict[str, Any]:
 def echo(r: UnbalanceResponse, s: dict[str, Any]) -> list[str]:
     lines = [f"response ({r.nonlinearity}, {r.amplitude_kind}): {r.speeds.size} speeds "
              f"{r.speeds.min():.4g}-{r.speeds.max():.4g} rad/s, {len(r.probes)} probes"]
-    for row in s["api684"]:
+    # one line per mode (the API 684 figure's rows), not one per probe that shows it
+    for row in s["api684_modes"]:
         sm = row["actual_separation_margin_percent"]
         req = row["required_separation_margin_percent"]
-        lines.append(f"  peak {row['critical_speed_rad_s']:.1f} rad/s "
-                     f"({row['critical_speed_rpm']:.0f} rpm) at {row['probe']}: "
+        met = "" if row["margin_ok"] is None else (" met" if row["margin_ok"] else " NOT met")
+        n = len(row["probes"])
+        lines.append(f"  mode {row['mode']}: peak {row['critical_speed_rad_s']:.1f} rad/s "
+                     f"({row['critical_speed_rpm']:.0f} rpm) at {row['governing_probe']}"
+                     + (f" (governing, of {n} probes)" if n > 1 else "") + ": "
                      + (f"AF={af:.3g}" if (af := row["amplification_factor"]) is not None
                         else "AF n/a (a half-power point outside the speeds)")
-                     + (f", margin {sm:.1f} % (required {req:.1f} %)" if sm is not None
+                     + (f", margin {sm:.1f} % (required {req:.1f} %){met}" if sm is not None
                         and req is not None else ""))
     for b in s.get("bifurcations", []):
         lines.append(f"  {b['kind']} at {b['speed_rad_s']:.2f} rad/s")

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-__all__ = ["ResponsePeak", "actual_margin", "find_peaks", "required_margin"]
+__all__ = ["ResponseMode", "ResponsePeak", "actual_margin", "find_peaks", "group_modes",
+           "required_margin"]
 
 AF_CRITICALLY_DAMPED = 2.5
 
@@ -88,6 +89,82 @@ class ResponsePeak:
         if not (np.isfinite(self.required_sm) and np.isfinite(self.actual_sm)):
             return None
         return bool(self.actual_sm >= self.required_sm)
+
+
+@dataclass(frozen=True)
+class ResponseMode:
+    """One mode of the response as the probes see it: the peaks of the probes that show it,
+    and the one that governs its API 684 row.
+
+    Peaks of different probes belong to one mode when their half-power bands overlap
+    (every pair of them); a probe shows a mode once (two peaks of one probe are two modes).
+    The governing peak is the conservative one: the smallest margin to spare (actual minus
+    required separation margin); where the margins are unknown, the largest AF; failing
+    both, the largest amplitude.
+
+    Attributes
+    ----------
+    number : int
+        1-based, in order of the governing peaks' speeds.
+    peaks : tuple of ResponsePeak
+        One per probe that shows the mode, by speed.
+    governing : ResponsePeak
+        The peak whose speed, AF and margins the mode's row reports.
+    """
+
+    number: int
+    peaks: tuple[ResponsePeak, ...]
+    governing: ResponsePeak
+
+    @property
+    def speed(self) -> float:
+        """The governing peak's speed, rad/s."""
+        return self.governing.speed
+
+    @property
+    def af(self) -> float | None:
+        """The governing peak's amplification factor."""
+        return self.governing.af
+
+    @property
+    def probes(self) -> tuple[str, ...]:
+        """The probes that show the mode."""
+        return tuple(c.probe for c in self.peaks)
+
+
+def _band(c: ResponsePeak) -> tuple[float, float]:
+    """The half-power band of a peak; a missing side mirrors the known one (a zero width
+    without either)."""
+    lo = c.n1 if c.n1 is not None else (2 * c.speed - c.n2 if c.n2 is not None else c.speed)
+    hi = c.n2 if c.n2 is not None else (2 * c.speed - c.n1 if c.n1 is not None else c.speed)
+    return lo, hi
+
+
+def _governs(c: ResponsePeak) -> tuple[float, float, float]:
+    """Sort key, smallest first: the least margin to spare, then the largest AF, then the
+    largest amplitude."""
+    spare = c.actual_sm - c.required_sm
+    return (spare if np.isfinite(spare) else np.inf,
+            -(c.af if c.af is not None else -np.inf), -c.amplitude)
+
+
+def group_modes(peaks: tuple[ResponsePeak, ...] | list[ResponsePeak]) -> tuple[ResponseMode, ...]:
+    """The peaks of all probes grouped by mode (see :class:`ResponseMode`): in order of
+    speed, each peak joins the first mode whose peaks' half-power bands all overlap its own
+    and that its probe does not show yet, else starts a mode."""
+    groups: list[list[ResponsePeak]] = []
+    for c in sorted(peaks, key=lambda c: (c.speed, c.probe)):
+        lo, hi = _band(c)
+        for g in groups:
+            if c.probe in {m.probe for m in g}:
+                continue
+            if all(lo <= _band(m)[1] and _band(m)[0] <= hi for m in g):
+                g.append(c)
+                break
+        else:
+            groups.append([c])
+    rows = sorted(((min(g, key=_governs), g) for g in groups), key=lambda r: r[0].speed)
+    return tuple(ResponseMode(k + 1, tuple(g), gov) for k, (gov, g) in enumerate(rows))
 
 
 def _refine_peak(f: Callable[[float], float], a: float, b: float, guess: float) -> float:

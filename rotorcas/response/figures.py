@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import MultipleLocator
 
 from ..units import from_rad_s, unit_label
@@ -24,67 +25,146 @@ def _probes(result: Any, probes: Any) -> list[Any]:
     return [result.probe(p) for p in (probes if isinstance(probes, list | tuple) else [probes])]
 
 
+def _peak_legend() -> Line2D:
+    return Line2D([], [], ls="none", marker="v", color="k", ms=6,
+                  label="response peak (critical speed, API 684)")
+
+
 def bode_figure(result: Any, probes: Any = None, frequency_units: str = "rad/s",
                 log: bool = True) -> Figure:
-    """Amplitude (top, log scale) and phase lag (bottom) against speed, one curve per probe,
-    with the response peaks and the operating range marked."""
+    """Amplitude (top, log scale) and phase lag (bottom) against speed, one curve per probe
+    (through the speeds asked for and those refined around the peaks), with the response
+    peaks (triangles) and the operating range (grey band) marked and explained in the
+    legend."""
     u = unit_label(frequency_units)
-    fig = Figure(figsize=(7.5, 6), layout="constrained")
+    fig = Figure(figsize=(8.6, 6), layout="constrained")
     ax_a, ax_p = fig.subplots(2, 1, sharex=True)
-    order = np.argsort(result.speeds, kind="stable")
-    s = from_rad_s(result.speeds, u)[order]
+    handles: list[Any] = []
     for i, p in enumerate(_probes(result, probes)):
         c = f"C{i % 10}"
-        ax_a.plot(s, 1e6 * result.amplitude(p)[order], "-", color=c, label=p.name)
+        w, amp, lag, _ = result.curve(p)
+        s = from_rad_s(w, u)
+        handles += ax_a.plot(s, 1e6 * amp, "-", color=c, label=p.name, gid=f"amplitude-{p.name}")
         # unwrapped along the speed (a lag just below 0 would otherwise jump to 360 deg)
-        ph = np.degrees(np.unwrap(np.radians(result.phase(p)[order])))
-        ax_p.plot(s, ph - 360.0 * np.round(ph[0] / 360.0), "-", color=c)
-        for cs in result.critical_speeds:
-            if cs.probe == p.name:
-                ax_a.plot([from_rad_s(cs.speed, u)], [1e6 * cs.amplitude], "v", color=c, ms=6)
+        ph = np.degrees(np.unwrap(np.radians(lag)))
+        ax_p.plot(s, ph - 360.0 * np.round(ph[0] / 360.0), "-", color=c, gid=f"phase-{p.name}")
+        peaks = [cs for cs in result.critical_speeds if cs.probe == p.name]
+        if peaks:
+            ax_a.plot(from_rad_s(np.array([cs.speed for cs in peaks]), u),
+                      [1e6 * cs.amplitude for cs in peaks], "v", color=c, ms=6,
+                      gid=f"peaks-{p.name}", label=_peak_legend().get_label())
+    if result.critical_speeds:
+        handles.append(_peak_legend())
     if result.operating_range is not None:
         lo, hi = (from_rad_s(v, u) for v in result.operating_range)
+        label = f"operating range {lo:.5g}-{hi:.5g} {u}"
         for ax in (ax_a, ax_p):
-            ax.axvspan(lo, hi, color="0.85", zorder=0, label=None)
+            band = ax.axvspan(lo, hi, color="0.85", zorder=0, label=label, gid="operating")
+        handles.append(band)
     if log:
         ax_a.set_yscale("log")
     ax_a.set_ylabel(f"amplitude {result.amplitude_kind} ($\\mu$m)")
     ax_p.set_ylabel("phase lag (deg, unwrapped)")
     ax_p.yaxis.set_major_locator(MultipleLocator(90))
     ax_p.set_xlabel(f"spin speed ({u})")
-    ax_a.legend(fontsize="small")
+    fig.legend(handles=handles, loc="outside right upper", fontsize="small")
     for ax in (ax_a, ax_p):
         ax.grid(alpha=0.3, which="both")
     fig.suptitle(f"unbalance response ({result.nonlinearity}): Bode")
     return fig
 
 
+def _grid(n: int) -> tuple[int, int]:
+    cols = 2 if n == 4 else min(n, 3)
+    return -(-n // cols), cols
+
+
 def polar_figure(result: Any, probes: Any = None, frequency_units: str = "rad/s") -> Figure:
-    """Polar (Nyquist) plot per probe: the 1X vector amplitude at the phase lag, drawn
-    clockwise from the top so that the angle labels read the lag in degrees; the speeds of
-    the response peaks annotated."""
+    """Polar (Nyquist) plot, one polar axes per probe with its own radial scale (a bearing
+    probe's response is not flattened by the disk's): the 1X vector amplitude at the phase
+    lag, drawn clockwise from the top so that the angle labels read the lag in degrees,
+    through the speeds asked for and those refined around each peak (so a sharp resonance
+    is a circle, not the grid's polygon).  The response peaks (triangles) and the first and
+    last speeds (open circles) are labelled with their speeds, each label placed clear of
+    the others and of the curve, or left out when it cannot be; the operating range is the
+    grey stretch of the curve."""
+    from .._labels import renderer
+
     u = unit_label(frequency_units)
     ps = _probes(result, probes)
-    fig = Figure(figsize=(5.8, 5.6), layout="constrained")
-    ax = fig.add_subplot(projection="polar")
-    order = np.argsort(result.speeds, kind="stable")
+    rows, cols = _grid(len(ps))
+    fig = Figure(figsize=(4.1 * cols + 0.4, 3.9 * rows + 0.9), layout="constrained")
+    marks: list[tuple[Any, list[tuple[float, str, float, float]]]] = []
+    rng = result.operating_range
     for i, p in enumerate(ps):
-        amp = 1e6 * result.amplitude(p)[order]
-        lag = np.radians(result.phase(p)[order])
-        ax.plot(lag, amp, "-", color=f"C{i % 10}", label=p.name)
-        for cs in result.critical_speeds:
-            if cs.probe == p.name:
-                k = int(np.argmin(np.abs(result.speeds[order] - cs.speed)))
-                ax.annotate(f"{from_rad_s(cs.speed, u):.4g} {u}", (lag[k], amp[k]),
-                            fontsize="x-small")
-    ax.set_theta_zero_location("N")  # type: ignore[attr-defined]
-    # clockwise axis, not -lag on the counter-clockwise one: there the labels read 360 - lag
-    # (a 90 deg lag was labelled 270 deg)
-    ax.set_theta_direction(-1)  # type: ignore[attr-defined]
-    ax.set_title(f"polar plot, amplitude {result.amplitude_kind} ($\\mu$m), phase lag "
-                 "clockwise", fontsize="medium")
-    ax.legend(fontsize="x-small", loc="lower left", bbox_to_anchor=(-0.15, -0.12))
+        ax = fig.add_subplot(rows, cols, i + 1, projection="polar")
+        w, amp, lag, _ = result.curve(p)
+        r, th = 1e6 * amp, np.radians(lag)
+        ax.plot(th, r, "-", color=f"C{i % 10}", lw=1.3, gid=f"response-{p.name}")
+        if rng is not None:
+            inside = (w >= rng[0]) & (w <= rng[1])
+            if np.any(inside):
+                ax.plot(th[inside], r[inside], "-", color="0.5", lw=5, alpha=0.45, zorder=1,
+                        gid="operating", label="operating range")
+        # the lag at a peak from the unwrapped curve (dense there: refined)
+        unwrapped = np.unwrap(th)
+        todo: list[tuple[float, str, float, float]] = []
+        peaks = sorted((c for c in result.critical_speeds if c.probe == p.name),
+                       key=lambda c: -c.amplitude)
+        for c in peaks:
+            t = float(np.interp(c.speed, w, unwrapped))
+            ax.plot([t], [1e6 * c.amplitude], "v", color="k", ms=6, zorder=4, gid="peak",
+                    label=_peak_legend().get_label())
+            todo.append((0.0, f"{from_rad_s(c.speed, u):.5g} {u}", t, 1e6 * c.amplitude))
+        for k in (0, -1):
+            ax.plot([th[k]], [r[k]], "o", mfc="white", mec="k", ms=4.5, zorder=4, gid="end",
+                    label="first and last speed")
+            todo.append((1.0, f"{from_rad_s(w[k], u):.5g} {u}", float(th[k]), float(r[k])))
+        ax.set_theta_zero_location("N")  # type: ignore[attr-defined]
+        # clockwise axis, not -lag on the counter-clockwise one: there the labels read
+        # 360 - lag (a 90 deg lag was labelled 270 deg)
+        ax.set_theta_direction(-1)  # type: ignore[attr-defined]
+        top = 1.12 * float(np.max(r)) if np.max(r) > 0 else 1.0
+        ax.set_rlim(0, top)  # type: ignore[attr-defined]
+        ax.tick_params(labelsize="x-small")
+        ax.set_title(p.name, fontsize="medium")
+        marks.append((ax, todo))
+    handles = [Line2D([], [], color="0.3", lw=1.3, label=f"1X response ({u} as labelled)"),
+               _peak_legend(),
+               Line2D([], [], ls="none", marker="o", mfc="white", mec="k", ms=4.5,
+                      label="first and last speed")]
+    if rng is not None:
+        handles.append(Line2D([], [], color="0.5", lw=5, alpha=0.45,
+                              label=f"operating range {from_rad_s(rng[0], u):.5g}-"
+                                    f"{from_rad_s(rng[1], u):.5g} {u}"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 2),
+               fontsize="small")
+    fig.suptitle(f"polar plot: amplitude {result.amplitude_kind} ($\\mu$m, each probe its own "
+                 "scale), phase lag clockwise (deg)", fontsize="medium")
+    _label_polar(fig, marks, renderer(fig))
     return fig
+
+
+def _label_polar(fig: Figure, marks: list[tuple[Any, list[tuple[float, str, float, float]]]],
+                 r: Any) -> None:
+    """The speed labels of the polar plot, peaks first (largest first), then the first and
+    last speed; a label that fits nowhere is left out (its marker stays)."""
+    from .._labels import place
+
+    taken = [t.get_window_extent(r) for t in fig.texts]
+    title = getattr(fig, "_suptitle", None)
+    if title is not None:
+        taken.append(title.get_window_extent(r))
+    for ax, _ in marks:
+        taken.append(ax.title.get_window_extent(r))
+        taken += [t.get_window_extent(r) for t in ax.get_xticklabels() + ax.get_yticklabels()
+                  if t.get_text()]
+    for ax, todo in marks:
+        curves = [ln for ln in ax.lines if (ln.get_gid() or "").startswith("response-")]
+        for kind, text, t, rad in sorted(todo, key=lambda m: m[0]):
+            # a peak's speed is always given (on the curve if it must), an end's when it fits
+            place(ax, text, (t, rad), r, taken, avoid=curves, fontsize="x-small",
+                  force=kind == 0.0)
 
 
 def deflected_shape_figure(result: Any, speed: float, frequency_units: str = "rad/s") -> Figure:
@@ -122,32 +202,41 @@ def deflected_shape_figure(result: Any, speed: float, frequency_units: str = "ra
 
 
 def api684_figure(result: Any, frequency_units: str = "rad/s") -> Figure:
-    """An API 684-style table: probe, critical speed, AF, required and actual separation
-    margin, and whether the margin is met."""
+    """An API 684-style table, one row per mode (not one per probe that shows it): the
+    mode's critical speed, AF, required and actual separation margin and whether the margin
+    is met, from the probe peak that governs it (the least margin to spare; see
+    :class:`~rotorcas.response.api684.ResponseMode`), and how many probes show the mode."""
     u = unit_label(frequency_units)
     rows = []
-    for c in result.critical_speeds:
+    for m in result.response_modes:
+        c = m.governing
         ok = c.margin_ok
         # fixed decimals: with .5g a speed of 4335.0 rpm was printed "4335" beside "4302.1"
-        rows.append([c.probe, f"{from_rad_s(c.speed, u):.1f}",
+        rows.append([str(m.number), f"{from_rad_s(c.speed, u):.1f}",
                      "n/a" if c.af is None else f"{c.af:.3g}",
                      "-" if not np.isfinite(c.required_sm) else f"{c.required_sm:.1f}",
                      "-" if not np.isfinite(c.actual_sm) else f"{c.actual_sm:.1f}",
-                     "-" if ok is None else ("yes" if ok else "NO")])
+                     "-" if ok is None else ("yes" if ok else "NO"),
+                     c.probe + (f" (of {len(m.peaks)})" if len(m.peaks) > 1 else "")])
     if not rows:
-        rows = [["(no response peak in the speed range)", "", "", "", "", ""]]
-    fig = Figure(figsize=(8, 0.6 + 0.32 * (len(rows) + 1)), layout="constrained")
+        rows = [["-", "(no response peak in the speed range)", "", "", "", "", ""]]
+    fig = Figure(figsize=(8.6, 1.1 + 0.32 * (len(rows) + 1)), layout="constrained")
     ax = fig.add_subplot()
     ax.axis("off")
+    ax.set_xticks([])
+    ax.set_yticks([])
     rng = result.operating_range
-    title = "API 684 separation margins"
+    title = "API 684 separation margins, one row per mode"
     if rng is not None:
         title += f", operating range {from_rad_s(rng[0], u):.5g}-{from_rad_s(rng[1], u):.5g} {u}"
     ax.set_title(title, fontsize="medium")
-    table = ax.table(cellText=rows, colLabels=["probe", f"critical speed ({u})", "AF",
-                                               "required SM (%)", "actual SM (%)", "met"],
+    table = ax.table(cellText=rows, colLabels=["mode", f"critical speed ({u})", "AF",
+                                               "required SM (%)", "actual SM (%)", "met",
+                                               "governing probe (of probes)"],
                      loc="center", cellLoc="center")
     table.auto_set_font_size(False)
     table.set_fontsize(8)
     table.scale(1.0, 1.3)
+    fig.text(0.5, 0.01, "each mode's row is its governing probe peak: the least margin to "
+             "spare (else the largest AF)", ha="center", va="bottom", fontsize="x-small")
     return fig

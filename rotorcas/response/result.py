@@ -17,7 +17,7 @@ from ..errors import ModelError
 from ..probes import Probe, as_probe
 from ..results import Result
 from ..units import from_rad_s, unit_label
-from .api684 import ResponsePeak, find_peaks
+from .api684 import ResponseMode, ResponsePeak, find_peaks, group_modes
 
 __all__ = ["AMPLITUDE_KINDS", "DeflectedShape", "UnbalanceResponse", "parse_probes"]
 
@@ -105,6 +105,9 @@ class UnbalanceResponse(Result):
         computed on first access: for a linear response the peak and the half-power speeds
         are refined on the exact response between the grid points (Brent), so the grid
         only has to resolve each peak; otherwise read off the (monotonic) grid.
+    response_modes : tuple of ResponseMode
+        The same peaks grouped by mode (one entry per mode, not one per probe), each with
+        the probe peak that governs its API 684 row.
     operating_range : (float, float) or None
         rad/s.
     unbalance_responses : ndarray (n, n_unbalances, n_dofs) or None
@@ -113,6 +116,12 @@ class UnbalanceResponse(Result):
         Floquet stability of each orbit (nonlinear response), None when not computed.
     x : ndarray
         Node positions, m.
+    refined_speeds : ndarray (m,) or None
+        Speeds added around each response peak (a linear response with ``refine``), rad/s,
+        kept apart from ``speeds``: ``speeds``, ``response``, the table and the CSV are the
+        speeds asked for, exactly; the figures draw :meth:`curve`, both merged.
+    refined_response : ndarray (m, n_dofs) complex or None
+        The 1X response at ``refined_speeds``, as ``response``.
     """
 
     speeds: np.ndarray
@@ -128,6 +137,8 @@ class UnbalanceResponse(Result):
     info: dict[str, Any] = field(default_factory=dict, repr=False)
     _shape_at: Callable[[float], np.ndarray] | None = field(default=None, repr=False,
                                                             compare=False)
+    refined_speeds: np.ndarray | None = field(default=None, repr=False)
+    refined_response: np.ndarray | None = field(default=None, repr=False)
 
     def __repr__(self) -> str:
         s = self.speeds
@@ -156,6 +167,12 @@ class UnbalanceResponse(Result):
             peaks += find_peaks(s[order], self.amplitude(p)[order], p.name, ev,
                                 self.operating_range)
         return tuple(sorted(peaks, key=lambda c: (c.speed, c.probe)))
+
+    @cached_property
+    def response_modes(self) -> tuple[ResponseMode, ...]:
+        """The response peaks grouped by mode (see
+        :class:`~rotorcas.response.api684.ResponseMode`): the API 684 table's rows."""
+        return group_modes(self.critical_speeds)
 
     # -- probes ---------------------------------------------------------------------------
     def probe(self, which: int | str | Probe) -> Probe:
@@ -193,6 +210,26 @@ class UnbalanceResponse(Result):
         p = self.probe(which)
         P, th = probe_values(*self.station(p.x), p.angle)
         return np.mod(np.degrees(-np.angle(P) - th), 360.0)
+
+    def curve(self, which: int | str | Probe, refined: bool = True
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(speeds, amplitude, phase_lag_deg, asked)`` at the probe in increasing speed:
+        the speeds asked for merged with ``refined_speeds`` (with ``refined``), as the
+        figures draw them; ``asked`` is True at the speeds asked for (those of ``speeds``,
+        whose values are :meth:`amplitude` and :meth:`phase` exactly)."""
+        p = self.probe(which)
+        s, amp, lag = self.speeds, self.amplitude(p), self.phase(p)
+        asked = np.ones(s.size, dtype=bool)
+        if refined and self.refined_speeds is not None and self.refined_speeds.size:
+            R = self.refined_response
+            node = self.model.node(p.x)
+            P, th = probe_values(R[:, 4 * node], R[:, 4 * node + 1], p.angle)  # type: ignore
+            s = np.concatenate([s, self.refined_speeds])
+            amp = np.concatenate([amp, self._factor * np.abs(P)])
+            lag = np.concatenate([lag, np.mod(np.degrees(-np.angle(P) - th), 360.0)])
+            asked = np.concatenate([asked, np.zeros(self.refined_speeds.size, dtype=bool)])
+        order = np.argsort(s, kind="stable")
+        return s[order], amp[order], lag[order], asked[order]
 
     def deflected_shape(self, speed: float) -> DeflectedShape:
         """The 1X shape at ``speed`` (solved there for a linear response, otherwise the
@@ -288,6 +325,25 @@ class UnbalanceResponse(Result):
             })
         return rows
 
+    def api684_modes(self) -> list[dict[str, Any]]:
+        """One row per mode (:attr:`response_modes`): its number, the governing probe's
+        critical speed, AF and margins, and every probe that shows the mode."""
+        rows = []
+        for m in self.response_modes:
+            c = m.governing
+            rows.append({
+                "mode": m.number,
+                "governing_probe": c.probe,
+                "probes": list(m.probes),
+                "critical_speed_rad_s": c.speed,
+                "critical_speed_rpm": from_rad_s(c.speed, "rpm"),
+                "amplification_factor": c.af,
+                "required_separation_margin_percent": c.required_sm,
+                "actual_separation_margin_percent": c.actual_sm,
+                "margin_ok": c.margin_ok,
+            })
+        return rows
+
     def summary(self) -> dict[str, Any]:
         """JSON-serialisable summary with units in the key names and the API 684 table."""
         k = self.amplitude_kind.replace("-", "")
@@ -297,6 +353,8 @@ class UnbalanceResponse(Result):
             "amplitude_kind": self.amplitude_kind,
             "phase_convention": "lag from the reference mark (unbalance phase 0), deg",
             "n_speeds": int(self.speeds.size),
+            "n_refined_speeds": (0 if self.refined_speeds is None
+                                 else int(self.refined_speeds.size)),
             "speed_range_rad_s": [float(self.speeds.min()), float(self.speeds.max())],
             "operating_range_rad_s": (list(self.operating_range) if self.operating_range
                                       else None),
@@ -305,6 +363,7 @@ class UnbalanceResponse(Result):
             f"max_amplitude_{k}_m": {p.name: float(self.amplitude(p).max())
                                       for p in self.probes},
             "api684": self.api684_table(),
+            "api684_modes": self.api684_modes(),
         }
         if self.stable is not None:  # None entries: not computed (no Floquet), unknown
             known = not any(v is None for v in np.asarray(self.stable).flat)
@@ -343,9 +402,10 @@ class UnbalanceResponse(Result):
         }
 
     def save(self, directory: str | Path, figures: bool = True, **plot_kw: Any) -> list[Path]:
-        """Write response.json (summary), response.csv (tidy), response.npz and the figures
-        response_*.png into ``directory`` (``plot_kw`` go to :meth:`plot`); returns the
-        paths."""
+        """Write response.json (summary), response.csv (tidy, the speeds asked for),
+        response.npz (with ``refined_speeds_rad_s`` and ``refined_response`` when the peaks
+        were refined) and the figures response_*.png into ``directory`` (``plot_kw`` go to
+        :meth:`plot`); returns the paths."""
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
         paths = []
@@ -357,7 +417,10 @@ class UnbalanceResponse(Result):
         paths.append(self.to_csv(d / "response.csv"))
         p = d / "response.npz"
         with open(d / "response.npz.tmp", "wb") as fh:
-            np.savez(fh, speeds_rad_s=self.speeds, response=self.response, x_m=self.x)
+            extra: dict[str, Any] = ({} if self.refined_speeds is None else
+                     {"refined_speeds_rad_s": self.refined_speeds,
+                      "refined_response": self.refined_response})
+            np.savez(fh, speeds_rad_s=self.speeds, response=self.response, x_m=self.x, **extra)
         (d / "response.npz.tmp").replace(p)
         paths.append(p)
         if figures:

@@ -19,7 +19,13 @@ from ..units import speeds_to_rad_s
 from .result import AMPLITUDE_KINDS, UnbalanceResponse, parse_probes
 from .solve import LinearResponseSolver, continuation_response
 
-__all__ = ["unbalance_response"]
+__all__ = ["REFINE_PHASES_DEG", "unbalance_response"]
+
+#: the phase offsets (deg, from the peak) of the speeds added around each response peak:
+#: speed = N_c + (N_2 - N_1) / 2 tan(offset), evenly spaced in phase as a single mode's
+#: phase runs (45 deg at each half-power point), so each resonance circle of the polar plot
+#: is drawn in 4 deg steps of its phase
+REFINE_PHASES_DEG = np.arange(-84.0, 84.5, 4.0)
 
 
 def unbalance_response(
@@ -31,6 +37,7 @@ def unbalance_response(
     operating_range: tuple[Any, Any] | None = None,
     units: str = "rad/s",
     continuation_options: Mapping[str, Any] | None = None,
+    refine: bool = True,
 ) -> UnbalanceResponse:
     """Synchronous (1X) response to the rotor's unbalances over ``speeds``.
 
@@ -58,6 +65,13 @@ def unbalance_response(
         Operating speed range in ``units``, for the API 684 separation margins.
     units : {"rad/s", "rpm", "Hz"}
         Units of ``speeds`` and ``operating_range``.
+    refine : bool
+        Linear response: also solve at speeds around each response peak (its half-power
+        band and beyond, :data:`REFINE_PHASES_DEG`, inside the range of ``speeds``), kept
+        apart as ``refined_speeds`` / ``refined_response``: the speeds asked for and their
+        responses are unchanged (and the table and CSV hold only them), the figures draw both
+        merged (:meth:`~rotorcas.response.result.UnbalanceResponse.curve`), so that a sharp
+        peak is a smooth circle in the polar plot rather than a polygon of the grid's steps.
 
     Returns
     -------
@@ -96,7 +110,9 @@ def unbalance_response(
         info["requested_nonlinearity"] = nonlinearity
         nonlinearity = "linear"
     if nonlinearity == "linear":
-        per, shape_at = _linear_response(rotor, w)
+        solver = LinearResponseSolver(rotor)
+        per = _linear_response(solver, w)
+        shape_at = _solve_at(solver)
         X = per.sum(axis=1)
         speeds_out, stable = w, None
     else:
@@ -104,8 +120,56 @@ def unbalance_response(
                                                       dict(continuation_options or {}))
         per, stable = None, np.asarray(branch.stable)
         info["bifurcations"] = [(b.kind, b.speed) for b in branch.bifurcations]
-    return UnbalanceResponse(speeds_out, X, probe_set, amplitude, nonlinearity, rng,
-                             model.x.copy(), model, per, stable, info, shape_at)
+    result = UnbalanceResponse(speeds_out, X, probe_set, amplitude, nonlinearity, rng,
+                               model.x.copy(), model, per, stable, info, shape_at)
+    if nonlinearity == "linear" and refine:
+        extra = refined_speeds(result.critical_speeds, w)
+        # the speeds asked for were solved first: their warm starts, hence their values,
+        # are those of the unrefined response
+        Xr = _linear_response(solver, extra).sum(axis=1) if extra.size else \
+            np.zeros((0, model.n_dofs), dtype=complex)
+        peaks = result.critical_speeds
+        result = UnbalanceResponse(speeds_out, X, probe_set, amplitude, nonlinearity, rng,
+                                   model.x.copy(), model, per, stable, info, shape_at,
+                                   refined_speeds=extra, refined_response=Xr)
+        result.__dict__["critical_speeds"] = peaks  # found on the speeds asked for, as before
+    return result
+
+
+def refined_speeds(peaks: Any, grid: np.ndarray) -> np.ndarray:
+    """The speeds added around each peak (rad/s, increasing): N_c + (N_2 - N_1) / 2
+    tan(offset) for the offsets :data:`REFINE_PHASES_DEG` (a missing half-power side mirrors
+    the known one; a peak without either is skipped), inside the grid's range and not
+    closer than a quarter of the finest such step to a grid point or to each other (the
+    peaks of several probes of one mode fall together)."""
+    if grid.size < 2:
+        return np.zeros(0)
+    lo, hi = float(grid.min()), float(grid.max())
+    t = np.tan(np.radians(REFINE_PHASES_DEG))
+    step = float(np.min(np.diff(t)))
+    sets, tol = [], np.inf
+    for c in peaks:
+        half = [abs(n - c.speed) for n in (c.n1, c.n2) if n is not None]
+        if not half:
+            continue
+        h = 0.5 * (c.n2 - c.n1) if len(half) == 2 else half[0]
+        if not h > 0:
+            continue
+        sets.append(c.speed + h * t)
+        tol = min(tol, 0.25 * h * step)
+    if not sets:
+        return np.zeros(0)
+    cand = np.sort(np.concatenate(sets))
+    cand = cand[(cand > lo) & (cand < hi)]
+    g = np.sort(grid)
+    out: list[float] = []
+    for v in cand:
+        k = int(np.searchsorted(g, v))
+        near = min(abs(v - g[j]) for j in (k - 1, k) if 0 <= j < g.size)
+        if near < tol or (out and v - out[-1] < tol):
+            continue
+        out.append(float(v))
+    return np.asarray(out)
 
 
 def _operating_range(operating_range: tuple[Any, Any] | None, units: str
@@ -120,13 +184,10 @@ def _operating_range(operating_range: tuple[Any, Any] | None, units: str
     return (float(r[0]), float(r[1]))
 
 
-def _linear_response(rotor: Rotor, w: np.ndarray
-                     ) -> tuple[np.ndarray, Callable[[float], np.ndarray]]:
+def _linear_response(solver: LinearResponseSolver, w: np.ndarray) -> np.ndarray:
     """The receptance route: the full response to each unbalance (speed, unbalance, DOF),
-    the speeds taken in ascending order so that each equilibrium warm-starts the next, and
-    the deflected shape at any speed."""
-    model = rotor.model
-    solver = LinearResponseSolver(rotor)
+    the speeds taken in ascending order so that each equilibrium warm-starts the next."""
+    model = solver.model
     order = np.argsort(w, kind="stable")
     Xr = np.zeros((w.size, solver.F.shape[0], solver.F.shape[1]), dtype=complex)
     s_prev = None
@@ -134,10 +195,14 @@ def _linear_response(rotor: Rotor, w: np.ndarray
         Xr[i], s_prev = solver.solve_reduced(float(w[i]), s_prev)
     # one product with the (sparse) constraint basis for every speed and unbalance
     n_unb = solver.F.shape[1]
-    per = np.asarray(solver.T @ Xr.transpose(1, 0, 2).reshape(Xr.shape[1], -1)).reshape(
+    return np.asarray(solver.T @ Xr.transpose(1, 0, 2).reshape(Xr.shape[1], -1)).reshape(
         model.n_dofs, w.size, n_unb).transpose(1, 2, 0)
+
+
+def _solve_at(solver: LinearResponseSolver) -> Callable[[float], np.ndarray]:
+    """The full 1X response (n_dofs,) at any speed: the deflected shape."""
 
     def solve_at(s: float) -> np.ndarray:
         return solver.solve(s)[0].sum(axis=0)
 
-    return per, solve_at
+    return solve_at

@@ -73,16 +73,20 @@ def test_result_contract(tmp_path):
     # figure drew -lag on the counter-clockwise axis: a 90 deg lag was labelled 270 deg)
     ax = figs["polar"].axes[0]
     theta, radius = ax.lines[0].get_data()
-    np.testing.assert_allclose(radius, 1e6 * r.amplitude(0), rtol=1e-12)
-    np.testing.assert_allclose(np.degrees(theta), r.phase(0), atol=1e-9)
+    _, amp, lag, asked = r.curve(0)  # the speeds asked for and those refined at the peaks
+    np.testing.assert_allclose(radius, 1e6 * amp, rtol=1e-12)
+    np.testing.assert_allclose(np.degrees(theta), lag, atol=1e-9)
+    np.testing.assert_allclose(radius[asked], 1e6 * r.amplitude(0), rtol=1e-12)
+    np.testing.assert_allclose(np.degrees(theta[asked]), r.phase(0), atol=1e-9)
     assert ax.get_theta_direction() == -1 and ax.get_theta_offset() == pytest.approx(np.pi / 2)
     major = figs["deflected_shape"].axes[0].lines[0].get_ydata()
     np.testing.assert_allclose(major, 1e6 * r.deflected_shape(800.0).major, rtol=1e-12)
     table = figs["api684"].axes[0].tables[0]
     assert table[0, 2].get_text().get_text() == "AF"
-    speeds = [table[i, 1].get_text().get_text() for i in range(1, len(r.critical_speeds) + 1)]
-    assert speeds == [f"{c.speed:.1f}" for c in r.critical_speeds]  # one decimal each
-    assert len(r.critical_speeds) + 1 == max(k[0] for k in table.get_celld()) + 1
+    modes = r.response_modes  # one row per mode
+    speeds = [table[i, 1].get_text().get_text() for i in range(1, len(modes) + 1)]
+    assert speeds == [f"{m.speed:.1f}" for m in modes]  # one decimal each
+    assert len(modes) + 1 == max(k[0] for k in table.get_celld()) + 1
     paths = r.save(tmp_path / "out")
     assert {p.name for p in paths} >= {"response.json", "response.csv", "response.npz",
                                        "response_bode.png"}
