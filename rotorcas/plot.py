@@ -110,19 +110,31 @@ def _draw_components(ax: Any, rotor: Any) -> None:
         ax.plot([sup.x], [0], [-0.3], "k^", ms=8, gid="support")
 
 
+#: branch colours of the Campbell diagram: distinct, and none red or green (the damping
+#: colour scale's ends)
+BRANCH_COLORS = ("C0", "C1", "C4", "C5", "C9", "C6", "C8", "navy", "goldenrod", "teal",
+                 "C7", "k")
+
+
 def campbell_figure(camp: Any, orders: tuple[float, ...] = (1.0,),
                     frequency_units: str = "rad/s") -> Figure:
     """Campbell diagram with its stability.
 
-    Each tracked branch is a line (forward solid, backward dashed) with markers coloured by
-    the log decrement (red: little or negative damping); unstable points (damping ratio
-    below -1e-9) get a red cross, every instability onset a vertical line with its speed.
-    The lines frequency = order x speed are drawn for ``orders`` and their crossings with
-    the branches are labelled: the critical speeds the Campbell computed (circles, exact)
-    and, for the other orders, the grid's linear interpolation (squares, "~").
+    Each tracked branch is a line of its own colour, forward whirl solid and backward
+    dashed, named "mode <number> F|B" in the legend (the numbering of the printed output
+    and summary.json: branch j is mode j + 1), with markers coloured by the log decrement
+    (red: little or negative damping); unstable points (damping ratio below -1e-9) get a
+    red cross, every instability onset a vertical line labelled with its speed and mode
+    where the label crosses no branch.  The lines frequency = order x speed are drawn for
+    ``orders`` (labelled inside the axes) and their crossings with the branches are
+    labelled, each label placed clear of the others and of the lines: the critical speeds
+    the Campbell computed (circles, exact) and, for the other orders, the grid's linear
+    interpolation (squares, "~").
     """
+    from ._labels import place, renderer
+
     u = unit_label(frequency_units)
-    fig = Figure(figsize=(8, 5.5), layout="constrained")
+    fig = Figure(figsize=(9, 6.4), layout="constrained")
     ax = fig.add_subplot()
     s = from_rad_s(camp.speeds, u)
     F = from_rad_s(camp.frequencies, u)
@@ -132,25 +144,40 @@ def campbell_figure(camp: Any, orders: tuple[float, ...] = (1.0,),
     vmax = float(np.percentile(np.abs(finite), 95)) if finite.size else 1.0
     norm = TwoSlopeNorm(vcenter=0.0, vmin=-max(vmax, 1e-6), vmax=max(vmax, 1e-6))
     sc = None
+    branches = []
+    handles: list[Any] = []
     for j in range(F.shape[1]):
         fw = camp.whirl_ratio[:, j].mean() >= 0
-        ax.plot(s, F[:, j], "-" if fw else "--", color="0.45", lw=1,
-                label=f"{j + 1} {'F' if fw else 'B'}")
-        sc = ax.scatter(s, F[:, j], c=logdec[:, j], cmap="RdYlGn", norm=norm, s=22,
-                        zorder=3, edgecolors="none", gid=f"branch-{j}")
+        label = f"mode {j + 1} {'F' if fw else 'B'}"
+        color = BRANCH_COLORS[j % len(BRANCH_COLORS)]
+        (line,) = ax.plot(s, F[:, j], "-" if fw else "--", color=color, lw=1.6, label=label,
+                          gid=f"line-{j}")
+        branches.append(line)
+        handles.append(line)
+        sc = ax.scatter(s, F[:, j], c=logdec[:, j], cmap="RdYlGn", norm=norm, s=16,
+                        zorder=3, edgecolors="none", gid=f"branch-{j}", label=label)
+    marks: dict[str, Any] = {}
+    for j in range(F.shape[1]):
         bad = camp.damping_ratios[:, j] < -1e-9
         if np.any(bad):
-            ax.plot(s[bad], F[bad, j], "x", color="C3", ms=8, mew=1.5, zorder=4,
-                    gid=f"unstable-{j}")
+            marks["unstable"] = ax.plot(s[bad], F[bad, j], "x", color="C3", ms=8, mew=1.5,
+                                        zorder=4, gid=f"unstable-{j}",
+                                        label="unstable (damping ratio < 0)")[0]
     fmax = float(np.nanmax(F))
+    ymax = 1.05 * fmax
+    ax.set_xlim(s[0], s[-1])
+    ax.set_ylim(0, ymax)
+    order_lines = []
     for o in orders:
-        ax.plot(s, o * s, ":", color="k", lw=1)
-        ax.annotate(f"{o:g}X", (s[-1], min(o * s[-1], fmax)), fontsize="small")
+        order_lines.append(ax.plot(s, o * s, ":", color="k", lw=1, gid=f"order-{o:g}X")[0])
+    labels: list[tuple[str, tuple[float, float], Any]] = []
     for c in camp.critical_speeds:
         cs = from_rad_s(c.speed, u)
-        ax.plot([cs], [c.order * cs], "ko", mfc="none", ms=7, gid="critical")
-        ax.annotate(f"{cs:.4g}", (cs, c.order * cs), textcoords="offset points",
-                    xytext=(4, -10), fontsize="x-small")
+        marks["critical"] = ax.plot([cs], [c.order * cs], "ko", mfc="none", ms=7, zorder=5,
+                                    gid="critical",
+                                    label=f"{c.order:g}X critical speed (exact)")[0]
+        labels.append((f"{_speed_text(cs)} (mode {c.number})", (cs, c.order * cs),
+                       "critical"))
     computed = {c.order for c in camp.critical_speeds}
     for o in orders:
         if o in computed:
@@ -161,24 +188,71 @@ def campbell_figure(camp: Any, orders: tuple[float, ...] = (1.0,),
             for i in np.flatnonzero(np.sign(g[:-1, j]) * np.sign(g[1:, j]) < 0):
                 t = g[i, j] / (g[i, j] - g[i + 1, j])
                 cs = s[i] + t * (s[i + 1] - s[i])
-                ax.plot([cs], [o * cs], "ks", mfc="none", ms=5, gid=f"crossing-{o:g}X")
-                ax.annotate(f"~{cs:.4g}", (cs, o * cs), textcoords="offset points",
-                            xytext=(4, -10), fontsize="x-small")
-    for on in getattr(camp, "instability_onset", ()):
+                marks[f"crossing-{o:g}"] = ax.plot(
+                    [cs], [o * cs], "ks", mfc="none", ms=5, zorder=5, gid=f"crossing-{o:g}X",
+                    label=f"{o:g}X crossing (~: between grid speeds)")[0]
+                labels.append((f"~{_speed_text(cs)}", (cs, o * cs), "crossing"))
+    onsets = list(getattr(camp, "instability_onset", ()))
+    for on in onsets:
         v = from_rad_s(on.speed, u)
-        ax.axvline(v, color="C3", lw=1.2, ls="-.", gid="onset")
-        ax.annotate(f"{'stable again' if on.gains else 'instability onset'} {v:.5g} {u}",
-                    (v, 0.95 * fmax), rotation=90, ha="right", va="top", fontsize="small",
-                    color="C3")
+        marks[f"onset-{on.gains}"] = ax.axvline(
+            v, color="C3", lw=1.2, ls="-.", gid="onset",
+            label="stable again" if on.gains else "instability onset")
     if sc is not None:
         fig.colorbar(sc, ax=ax, label="log decrement (red: unstable)")
-    ax.set_xlim(s[0], s[-1])
-    ax.set_ylim(0, 1.05 * fmax)
     ax.set_xlabel(f"spin speed ({u})")
     ax.set_ylabel(f"damped natural frequency ({u})")
-    ax.legend(ncol=2, fontsize="small", title="mode, whirl", loc="upper left")
     ax.grid(alpha=0.3)
+    handles += [marks[k] for k in sorted(marks)]
+    fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 5),
+               fontsize="small", title="mode, whirl (F forward: solid, B backward: dashed); "
+               "markers", title_fontsize="small")
+    r = renderer(fig)
+    taken = [t.get_window_extent(r) for t in (ax.xaxis.label, ax.yaxis.label)]
+    avoid = branches + order_lines
+    # the order lines' labels, inside the axes where each line leaves them
+    for o, ln in zip(orders, order_lines, strict=True):
+        x_end = min(float(s[-1]), ymax / o)
+        place(ax, f"{o:g}X", (x_end, o * x_end), r, taken, avoid=branches, force=True,
+              candidates=((-4, -6, "right", "top"), (-8, 4, "right", "bottom"),
+                          (-14, -14, "right", "top"), (-20, 8, "right", "bottom")),
+              fontsize="small")
+    for text, xy, _ in labels:
+        # a thin leader to the marker: a label pushed away from the lines still points at it
+        place(ax, text, xy, r, taken, avoid=avoid, force=True, fontsize="x-small",
+              candidates=_ABOVE_LEFT_FIRST,
+              arrowprops={"arrowstyle": "-", "lw": 0.6, "color": "0.35", "shrinkA": 0,
+                          "shrinkB": 4})
+    # each onset's label beside its line, at the first height where it crosses no branch
+    for on in onsets:
+        v = from_rad_s(on.speed, u)
+        text = (f"{'stable again' if on.gains else 'instability onset'} {v:.5g} {u} "
+                f"(mode {on.number} {on.whirl})")
+        for frac in np.linspace(0.95, 0.05, 19):
+            if place(ax, text, (v, frac * ymax), r, taken, avoid=avoid, fontsize="small",
+                     color="C3", candidates=((-4, 0, "right", "center"),
+                                             (4, 0, "left", "center"))) is not None:
+                break
+        else:
+            place(ax, text, (v, 0.95 * ymax), r, taken, avoid=avoid, force=True,
+                  fontsize="small", color="C3",
+                  candidates=((-4, 0, "right", "center"), (4, 0, "left", "center")))
     return fig
+
+
+def _speed_text(v: float) -> str:
+    """4 significant digits, whole numbers from 10000 on ("10816", not "1.082e+04")."""
+    return f"{v:.4g}" if abs(v) < 1e4 else f"{v:.0f}"
+
+
+#: label offsets of a crossing: above-left first (the order line rises to the right, so
+#: that side keeps the label off it), then around
+_ABOVE_LEFT_FIRST = ((-5, 5, "right", "bottom"), (5, -5, "left", "top"),
+                     (-8, 10, "right", "bottom"), (8, -10, "left", "top"),
+                     (6, 0, "left", "center"), (-6, 0, "right", "center"),
+                     (0, 8, "center", "bottom"), (0, -8, "center", "top"),
+                     (-14, 18, "right", "bottom"), (14, -18, "left", "top"),
+                     (-24, 28, "right", "bottom"), (24, -28, "left", "top"))
 
 
 def critical_speed_map_figure(ucs: Any, frequency_units: str = "rad/s") -> Figure:

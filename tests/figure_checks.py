@@ -14,6 +14,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 
@@ -94,6 +95,21 @@ def assert_in_axes(fig: Figure, ax: Axes, gids_or_texts: Iterable[Text] | None =
                 or e.y1 > frame.y1 + tol):
             raise AssertionError(f"annotation {t.get_text()!r} at {e.bounds} is outside its "
                                  f"axes {frame.bounds}")
+
+
+def lines_crossing(fig: Figure, text: Text, lines: Iterable[Line2D]) -> list[Line2D]:
+    """The drawn lines (not marker-only) of ``lines`` that pass through the box of ``text``:
+    a label across a curve is misread as that curve's."""
+    _render(fig)
+    box = _extent(fig, text)
+    out = []
+    for ln in lines:
+        if not ln.get_visible() or ln.get_linestyle() in ("None", "", " ", "none"):
+            continue
+        path = ln.get_transform().transform_path(ln.get_path())
+        if path.intersects_bbox(box, filled=True):
+            out.append(ln)
+    return out
 
 
 def overlaps(fig: Figure, ticks: bool = False, pad: float = 0.0) -> list[tuple[str, str]]:

@@ -80,3 +80,64 @@ def test_campbell_figure_shows_the_damping_and_the_onset():
     assert half and min(abs(np.array(half) - rc.to_rpm(camp.instability_onset[0].speed))) < 700
     crit = [ln.get_xdata()[0] for ln in ax.lines if ln.get_gid() == "critical"]
     np.testing.assert_allclose(crit, rc.to_rpm(np.array([c.speed for c in camp.critical_speeds])))
+
+
+@pytest.fixture(scope="module")
+def jeffcott_campbell():
+    rotor = rc.load_problem(ROOT / "problems" / "jeffcott.toml").rotor
+    return rc.campbell(rotor, (100.0, 1200.0), points=23, n_modes=6)
+
+
+def _drawn(fig):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not hasattr(fig.canvas, "get_renderer"):
+        FigureCanvasAgg(fig)
+    return fig
+
+
+@pytest.mark.parametrize(("orders", "units"), [((1.0,), "rad/s"), ((1.0, 0.5), "rpm")])
+def test_campbell_figure_reads_as_the_issue_asks(jeffcott_campbell, figure_checks, orders,
+                                                 units):
+    """Distinct colours per branch (forward solid, backward dashed), no overlapping labels,
+    the order labels inside the axes, the onset label clear of every branch."""
+    camp = jeffcott_campbell
+    fig = _drawn(campbell_figure(camp, orders=orders, frequency_units=units))
+    ax = fig.axes[0]
+    lines = [next(ln for ln in ax.lines if ln.get_gid() == f"line-{j}") for j in range(6)]
+    assert len({ln.get_color() for ln in lines}) == 6
+    assert not {"C3", "C2"} & {ln.get_color() for ln in lines}  # red/green: the damping's
+    for j, ln in enumerate(lines):
+        forward = camp.whirl_ratio[:, j].mean() >= 0
+        assert ln.get_linestyle() == ("-" if forward else "--")
+        assert ln.get_label() == f"mode {j + 1} {'F' if forward else 'B'}"
+    assert {"forward", "backward"} == set(camp.whirl.ravel())
+    figure_checks.assert_inside(fig)
+    figure_checks.assert_no_overlap(fig)
+    figure_checks.assert_in_axes(fig, ax)
+    figure_checks.assert_units(ax)
+    figure_checks.assert_legend_explains(ax)
+    for o in orders:
+        assert sum(t.get_text() == f"{o:g}X" for t in ax.texts) == 1
+    onset = [t for t in ax.texts if t.get_text().startswith("instability onset")]
+    assert len(onset) == 1
+    on = camp.instability_onset[0]
+    v = rc.to_rpm(on.speed) if units == "rpm" else on.speed
+    assert f"{v:.5g} {units}" in onset[0].get_text()
+    assert f"(mode {on.number} forward)" in onset[0].get_text()
+    assert figure_checks.lines_crossing(fig, onset[0], lines) == []
+    # every critical speed labelled once, with its mode number
+    for c in camp.critical_speeds:
+        cs = rc.to_rpm(c.speed) if units == "rpm" else c.speed
+        assert sum(t.get_text() == f"{cs:.4g} (mode {c.number})" for t in ax.texts) == 1
+
+
+def test_the_checks_catch_a_label_across_a_branch(jeffcott_campbell, figure_checks):
+    """lines_crossing is not vacuous: the old vertical onset label crossed the branches."""
+    fig = _drawn(campbell_figure(jeffcott_campbell))
+    ax = fig.axes[0]
+    on = jeffcott_campbell.instability_onset[0]
+    t = ax.annotate("instability onset", (on.speed, 0.5 * ax.get_ylim()[1]), rotation=90,
+                    ha="right", va="center")
+    lines = [ln for ln in ax.lines if (ln.get_gid() or "").startswith("line-")]
+    assert figure_checks.lines_crossing(fig, t, lines)
