@@ -112,6 +112,24 @@ def lines_crossing(fig: Figure, text: Text, lines: Iterable[Line2D]) -> list[Lin
     return out
 
 
+def assert_table_fits(fig: Figure, table, tol: float = 1.0) -> None:
+    """Every cell's text of a matplotlib table lies inside its cell (a header wider than
+    its column is cut by the neighbour) and every cell inside the figure."""
+    _render(fig)
+    r = fig.canvas.get_renderer()
+    for (row, col), cell in table.get_celld().items():
+        box = cell.get_window_extent(r)
+        text = cell.get_text()
+        if not text.get_text().strip():
+            continue
+        e = text.get_window_extent(r)
+        if e.x0 < box.x0 - tol or e.x1 > box.x1 + tol:
+            raise AssertionError(f"table cell ({row}, {col}) {text.get_text()!r} is wider "
+                                 f"than its cell ({e.width:.0f} > {box.width:.0f} px)")
+        if box.x0 < fig.bbox.x0 - tol or box.x1 > fig.bbox.x1 + tol:
+            raise AssertionError(f"table cell ({row}, {col}) leaves the figure")
+
+
 def overlaps(fig: Figure, ticks: bool = False, pad: float = 0.0) -> list[tuple[str, str]]:
     """Pairs of texts whose boxes intersect (by more than ``pad`` pixels each way)."""
     _render(fig)

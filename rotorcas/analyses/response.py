@@ -152,13 +152,14 @@ def figure_kw(ctx: Context) -> dict[str, Any]:
 def echo(r: UnbalanceResponse, s: dict[str, Any]) -> list[str]:
     lines = [f"response ({r.nonlinearity}, {r.amplitude_kind}): {r.speeds.size} speeds "
              f"{r.speeds.min():.4g}-{r.speeds.max():.4g} rad/s, {len(r.probes)} probes"]
-    # one line per mode (the API 684 figure's rows), not one per probe that shows it
+    # one line per mode (the API 684 figure's rows), not one per probe that shows it,
+    # numbered in speed order ("critical 1"), not as the Campbell branches ("mode 3")
     for row in s["api684_modes"]:
         sm = row["actual_separation_margin_percent"]
         req = row["required_separation_margin_percent"]
         met = "" if row["margin_ok"] is None else (" met" if row["margin_ok"] else " NOT met")
         n = len(row["probes"])
-        lines.append(f"  mode {row['mode']}: peak {row['critical_speed_rad_s']:.1f} rad/s "
+        lines.append(f"  critical {row['critical']}: peak {row['critical_speed_rad_s']:.1f} rad/s "
                      f"({row['critical_speed_rpm']:.0f} rpm) at {row['governing_probe']}"
                      + (f" (governing, of {n} probes)" if n > 1 else "") + ": "
                      + (f"AF={af:.3g}" if (af := row["amplification_factor"]) is not None

@@ -105,7 +105,9 @@ class ResponseMode:
     Attributes
     ----------
     number : int
-        1-based, in order of the governing peaks' speeds.
+        1-based, in order of the governing peaks' speeds: the 1st, 2nd ... critical speed
+        (printed and tabled as "critical 1", not to be read as a Campbell branch's mode
+        number, which counts the tracked branches).
     peaks : tuple of ResponsePeak
         One per probe that shows the mode, by speed.
     governing : ResponsePeak

@@ -226,13 +226,14 @@ def api684_figure(result: Any, frequency_units: str = "rad/s") -> Figure:
     ax.set_xticks([])
     ax.set_yticks([])
     rng = result.operating_range
-    title = "API 684 separation margins, one row per mode"
+    title = "API 684 separation margins, one row per mode (critical 1, 2 ... by speed)"
     if rng is not None:
         title += f", operating range {from_rad_s(rng[0], u):.5g}-{from_rad_s(rng[1], u):.5g} {u}"
     ax.set_title(title, fontsize="medium")
-    table = ax.table(cellText=rows, colLabels=["mode", f"critical speed ({u})", "AF",
+    table = ax.table(cellText=rows, colLabels=["critical", f"critical speed ({u})", "AF",
                                                "required SM (%)", "actual SM (%)", "met",
-                                               "governing probe (of probes)"],
+                                               "governing probe (of n)"],
+                     colWidths=[0.09, 0.17, 0.08, 0.15, 0.14, 0.07, 0.30],
                      loc="center", cellLoc="center")
     table.auto_set_font_size(False)
     table.set_fontsize(8)

@@ -326,13 +326,14 @@ class UnbalanceResponse(Result):
         return rows
 
     def api684_modes(self) -> list[dict[str, Any]]:
-        """One row per mode (:attr:`response_modes`): its number, the governing probe's
-        critical speed, AF and margins, and every probe that shows the mode."""
+        """One row per mode (:attr:`response_modes`): ``"critical"``, its number in speed
+        order (the 1st, 2nd ... critical speed; not a Campbell branch's mode number), the
+        governing probe's critical speed, AF and margins, and every probe that shows it."""
         rows = []
         for m in self.response_modes:
             c = m.governing
             rows.append({
-                "mode": m.number,
+                "critical": m.number,
                 "governing_probe": c.probe,
                 "probes": list(m.probes),
                 "critical_speed_rad_s": c.speed,

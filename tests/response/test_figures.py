@@ -153,10 +153,15 @@ def test_the_api684_table_lists_each_mode_once(sarkar, figure_checks):
         assert row[2] == f"{m.af:.3g}"
         assert row[5] == "NO"  # sarkar2010's operating range is too close to both
         assert row[6] == f"{m.governing.probe} (of 4)"
-    assert cells[0, 0].get_text().get_text() == "mode"
+    assert cells[0, 0].get_text().get_text() == "critical"
     figure_checks.assert_inside(fig)
+    figure_checks.assert_table_fits(fig, table)
     s = sarkar.summary()
-    assert [r["mode"] for r in s["api684_modes"]] == [1, 2]
+    assert [r["critical"] for r in s["api684_modes"]] == [1, 2]
+    from rotorcas.analyses import ANALYSES as A
+    lines = A["response"].echo(sarkar, s)
+    assert [ln.split(":")[0] for ln in lines[1:]] == ["  critical 1", "  critical 2"]
+    assert "at bearing Y (governing, of 4 probes): AF=15.6" in lines[1]
     assert len(s["api684"]) == 8  # the per-probe rows are kept
 
 
