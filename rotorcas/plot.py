@@ -393,8 +393,10 @@ def response_curve_figure(branch: object, x: float, harmonics: tuple[int, ...] =
     fig.legend(list(handles.values()), list(handles), loc="outside lower center",
                ncol=min(len(handles), 3), fontsize="small")
     fig.axes[-1].set_xlabel(f"spin speed ({u})")
+    note = ("; stability unknown (no Floquet multipliers)" if unknown.all()
+            else "; stability partly unknown" if unknown.any() else "")
     fig.suptitle(f"continuation: periodic-orbit harmonics at x = {x:g} m, "
-                 f"{'YZ'[direction]} direction", fontsize="medium")
+                 f"{'YZ'[direction]} direction{note}", fontsize="medium")
     return fig
 
 
