@@ -35,6 +35,13 @@ def renderer(fig: Figure) -> Any:
     return fig.canvas.get_renderer()  # type: ignore[attr-defined]
 
 
+def _text_box(t: Any, r: Any) -> Bbox:
+    """The box of an annotation's text, without its leader line (its position is the
+    offset one once ``update_positions`` has run)."""
+    t.update_positions(r)
+    return Text.get_window_extent(t, r)
+
+
 def _overlaps(a: Bbox, b: Bbox, pad: float = 1.0) -> bool:
     return (min(a.x1, b.x1) - max(a.x0, b.x0) > -pad
             and min(a.y1, b.y1) - max(a.y0, b.y0) > -pad)
@@ -66,7 +73,7 @@ def place(ax: Axes, text: str, xy: tuple[float, float], r: Any,
         t = ax.annotate(text, xy, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va,
                         **kw)
         t.set_in_layout(False)
-        box = t.get_window_extent(r)
+        box = _text_box(t, r)
         inside = (box.x0 >= frame.x0 and box.x1 <= frame.x1 and box.y0 >= frame.y0
                   and box.y1 <= frame.y1)
         in_fig = (box.x0 >= fig_box.x0 and box.x1 <= fig_box.x1 and box.y0 >= fig_box.y0
@@ -86,5 +93,5 @@ def place(ax: Axes, text: str, xy: tuple[float, float], r: Any,
     dx, dy, ha, va = best[1] if best is not None else candidates[0]
     t = ax.annotate(text, xy, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va, **kw)
     t.set_in_layout(False)
-    taken.append(t.get_window_extent(r))
+    taken.append(_text_box(t, r))
     return t

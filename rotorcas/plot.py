@@ -209,7 +209,7 @@ def campbell_figure(camp: Any, orders: tuple[float, ...] = (1.0,),
                "markers", title_fontsize="small")
     r = renderer(fig)
     taken = [t.get_window_extent(r) for t in (ax.xaxis.label, ax.yaxis.label)]
-    avoid = branches + order_lines
+    avoid = branches + order_lines + [ln for ln in ax.lines if ln.get_gid() == "onset"]
     # the order lines' labels, inside the axes where each line leaves them
     for o, ln in zip(orders, order_lines, strict=True):
         x_end = min(float(s[-1]), ymax / o)

@@ -164,9 +164,7 @@ def _label_polar(fig: Figure, marks: list[tuple[Any, list[tuple[float, str, floa
         for kind, text, t, rad in sorted(todo, key=lambda m: m[0]):
             # a peak's speed is always given (on the curve if it must), an end's when it fits
             place(ax, text, (t, rad), r, taken, avoid=curves, fontsize="x-small",
-                  force=kind == 0.0,
-                  arrowprops={"arrowstyle": "-", "lw": 0.6, "color": "0.35", "shrinkA": 0,
-                              "shrinkB": 3})
+                  force=kind == 0.0)
 
 
 def deflected_shape_figure(result: Any, speed: float, frequency_units: str = "rad/s") -> Figure:
