@@ -85,8 +85,11 @@ def test_figures_in_rpm():
     fig = r.plot(frequency_units="rpm")["bode"]
     ax = fig.axes[1]
     assert "rpm" in ax.get_xlabel()
-    np.testing.assert_allclose(ax.lines[0].get_xdata(), rc.to_rpm(w), rtol=1e-14)
-    lag = np.mod(ax.lines[0].get_ydata(), 360.0)  # drawn unwrapped
+    # the curve runs through the speeds asked for and those refined around the peak
+    asked = r.curve(0)[3]
+    assert asked.sum() == w.size < asked.size
+    np.testing.assert_allclose(ax.lines[0].get_xdata()[asked], rc.to_rpm(w), rtol=1e-14)
+    lag = np.mod(ax.lines[0].get_ydata()[asked], 360.0)  # drawn unwrapped
     np.testing.assert_allclose(lag, r.phase(0), rtol=0, atol=1e-9)
     with pytest.raises(rc.ModelError, match="frequency_units"):
         r.plot(frequency_units="knots")
