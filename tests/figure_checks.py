@@ -14,6 +14,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 
@@ -94,6 +95,39 @@ def assert_in_axes(fig: Figure, ax: Axes, gids_or_texts: Iterable[Text] | None =
                 or e.y1 > frame.y1 + tol):
             raise AssertionError(f"annotation {t.get_text()!r} at {e.bounds} is outside its "
                                  f"axes {frame.bounds}")
+
+
+def lines_crossing(fig: Figure, text: Text, lines: Iterable[Line2D]) -> list[Line2D]:
+    """The drawn lines (not marker-only) of ``lines`` that pass through the box of ``text``:
+    a label across a curve is misread as that curve's."""
+    _render(fig)
+    box = _extent(fig, text)
+    out = []
+    for ln in lines:
+        if not ln.get_visible() or ln.get_linestyle() in ("None", "", " ", "none"):
+            continue
+        path = ln.get_transform().transform_path(ln.get_path())
+        if path.intersects_bbox(box, filled=True):
+            out.append(ln)
+    return out
+
+
+def assert_table_fits(fig: Figure, table, tol: float = 1.0) -> None:
+    """Every cell's text of a matplotlib table lies inside its cell (a header wider than
+    its column is cut by the neighbour) and every cell inside the figure."""
+    _render(fig)
+    r = fig.canvas.get_renderer()
+    for (row, col), cell in table.get_celld().items():
+        box = cell.get_window_extent(r)
+        text = cell.get_text()
+        if not text.get_text().strip():
+            continue
+        e = text.get_window_extent(r)
+        if e.x0 < box.x0 - tol or e.x1 > box.x1 + tol:
+            raise AssertionError(f"table cell ({row}, {col}) {text.get_text()!r} is wider "
+                                 f"than its cell ({e.width:.0f} > {box.width:.0f} px)")
+        if box.x0 < fig.bbox.x0 - tol or box.x1 > fig.bbox.x1 + tol:
+            raise AssertionError(f"table cell ({row}, {col}) leaves the figure")
 
 
 def overlaps(fig: Figure, ticks: bool = False, pad: float = 0.0) -> list[tuple[str, str]]:

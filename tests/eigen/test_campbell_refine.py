@@ -55,14 +55,14 @@ def test_crossings_agree_with_a_full_decomposition_at_every_speed(name, make, sp
     assert got.stable == ref.stable
     assert len(got.critical_speeds) == len(ref.critical_speeds) > 0
     for a, b in zip(got.critical_speeds, ref.critical_speeds, strict=True):
-        assert (a.mode, a.whirl, a.order) == (b.mode, b.whirl, b.order)
+        assert (a.index, a.whirl, a.order) == (b.index, b.whirl, b.order)
         np.testing.assert_allclose(a.speed, b.speed, rtol=1e-10)
         np.testing.assert_allclose(a.frequency, b.frequency, rtol=1e-10)
         # -2 pi Re/Im: its error is that of Re(lambda), relative to |lambda|
         np.testing.assert_allclose(a.log_decrement, b.log_decrement, rtol=0, atol=1e-10)
     assert len(got.instability_onset) == len(ref.instability_onset)
     for a, b in zip(got.instability_onset, ref.instability_onset, strict=True):
-        assert (a.mode, a.whirl, a.gains) == (b.mode, b.whirl, b.gains)
+        assert (a.index, a.whirl, a.gains) == (b.index, b.whirl, b.gains)
         # the root of a damping ratio (~1e-2 per 100 rad/s): 1e-10 of it is ~1e-10 rad/s
         np.testing.assert_allclose(a.speed, b.speed, rtol=1e-9)
         np.testing.assert_allclose(a.frequency, b.frequency, rtol=1e-10)
