@@ -140,22 +140,20 @@ def polar_figure(result: Any, probes: Any = None, frequency_units: str = "rad/s"
                                     f"{from_rad_s(rng[1], u):.5g} {u}"))
     fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 2),
                fontsize="small")
-    fig.suptitle(f"polar plot: amplitude {result.amplitude_kind} ($\\mu$m, each probe its own "
-                 "scale), phase lag clockwise (deg)", fontsize="medium")
-    _label_polar(fig, marks, renderer(fig))
+    title = fig.suptitle(f"polar plot: amplitude {result.amplitude_kind} ($\\mu$m, each probe "
+                         "its own scale), phase lag clockwise (deg)", fontsize="medium")
+    _label_polar(fig, marks, renderer(fig), title)
     return fig
 
 
 def _label_polar(fig: Figure, marks: list[tuple[Any, list[tuple[float, str, float, float]]]],
-                 r: Any) -> None:
+                 r: Any, title: Any) -> None:
     """The speed labels of the polar plot, peaks first (largest first), then the first and
     last speed; a label that fits nowhere is left out (its marker stays)."""
     from .._labels import place
 
     taken = [t.get_window_extent(r) for t in fig.texts]
-    title = getattr(fig, "_suptitle", None)
-    if title is not None:
-        taken.append(title.get_window_extent(r))
+    taken.append(title.get_window_extent(r))
     for ax, _ in marks:
         taken.append(ax.title.get_window_extent(r))
         taken += [t.get_window_extent(r) for t in ax.get_xticklabels() + ax.get_yticklabels()
