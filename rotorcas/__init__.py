@@ -15,6 +15,7 @@ from ._version import __version__ as __version__
 from .bearings import FiniteBearing, ShortBearing
 from .dynamics import Simulation, simulate
 from .eigen.campbell import Campbell, campbell
+from .eigen.hopf import HopfPoint, hopf
 from .eigen.modes import Modes, modal
 from .eigen.ucs import critical_speed_map
 from .equilibrium import StaticSolution, static
@@ -38,6 +39,7 @@ __all__ = [
     "ConvergenceError",
     "FilmOverloadError",
     "FiniteBearing",
+    "HopfPoint",
     "Identification",
     "Material",
     "Measurements",
@@ -59,6 +61,7 @@ __all__ = [
     "continuation",
     "critical_speed_map",
     "from_ross",
+    "hopf",
     "hz",
     "identify",
     "load_problem",

@@ -10,13 +10,19 @@ speed (refined between grid speeds by :mod:`rotorcas.eigen.refine`) with their c
 speeds and instability onsets; ``rc.critical_speed_map`` (:mod:`rotorcas.eigen.ucs`) maps
 the undamped natural frequencies against support stiffness.
 
-The function ``campbell`` is not handed on here: ``rotorcas.eigen.campbell`` is its module
-(a function of that name would hide it).  Call it as ``rc.campbell`` or
-``rotorcas.eigen.campbell.campbell``.
+``rc.hopf(rotor, speed=guess)`` (:mod:`rotorcas.eigen.hopf`) locates the balanced rotor's
+whirl onset as a Hopf point of its static equilibrium and tells a supercritical onset from a
+subcritical one by the first Lyapunov coefficient.
+
+The functions ``campbell`` and ``hopf`` are not handed on here: ``rotorcas.eigen.campbell``
+and ``rotorcas.eigen.hopf`` are their modules (a function of either name would hide its
+module).  Call them as ``rc.campbell`` / ``rc.hopf`` or ``rotorcas.eigen.campbell.campbell`` /
+``rotorcas.eigen.hopf.hopf``.
 """
 
 from .campbell import Campbell, CriticalSpeed, InstabilityOnset
 from .certify import faster_roots_cannot_grow
+from .hopf import HopfPoint
 from .modes import STABILITY_TOL, Modes, linear_system, lowest_modes, modal, rigid_body_count
 from .ucs import CriticalSpeedMap, critical_speed_map
 
@@ -25,6 +31,7 @@ __all__ = [
     "Campbell",
     "CriticalSpeed",
     "CriticalSpeedMap",
+    "HopfPoint",
     "InstabilityOnset",
     "Modes",
     "critical_speed_map",
