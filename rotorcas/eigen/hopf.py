@@ -393,7 +393,7 @@ def hopf(
     >>> h = rc.hopf(rotor, speed=1000.0)
     >>> round(h.speed, 1), round(h.whirl_frequency_ratio, 3), h.kind
     (1144.4, 0.522, 'supercritical')
-    >>> round(1e6 * h.amplitude(1.002 * h.speed)[0], 1)   # um, the whirl 0.2 % above onset
+    >>> round(float(1e6 * h.amplitude(1.002 * h.speed)[0]), 1)  # um, 0.2 % above the onset
     4.5
     """
     from ..units import parse_speed, speeds_to_rad_s, to_rad_s
