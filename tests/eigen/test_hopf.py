@@ -258,10 +258,17 @@ def test_three_support_onset_matches_the_campbell_threshold():
     np.testing.assert_allclose(h.frequency, onset.frequency, rtol=1e-8)
     np.testing.assert_allclose(h.speed, 1030.823415, rtol=1e-8)
     assert h.kind == "subcritical" and h.others_stable is True
-    # the same point from a Campbell scan of a range
-    h2 = rc.hopf(rotor, speeds=np.linspace(800.0, 1200.0, 9))
+    # the same point from a Campbell scan of a range, given in rpm
+    h2 = rc.hopf(rotor, speeds=rc.to_rpm(np.linspace(800.0, 1200.0, 9)), units="rpm")
     np.testing.assert_allclose(h2.speed, h.speed, rtol=1e-10)
     np.testing.assert_allclose(h2.lyapunov, h.lyapunov, rtol=1e-6)
+    # the second branch's crossing (Campbell: 1659.77 rad/s) is a Hopf point too, but of an
+    # equilibrium the first branch has already left unstable
+    camp2 = rc.campbell(rotor, np.linspace(1500.0, 1800.0, 7), n_modes=6)
+    second = next(o for o in camp2.instability_onset if not o.gains)
+    h3 = rc.hopf(rotor, speed=1700.0)
+    np.testing.assert_allclose(h3.speed, second.speed, rtol=1e-8)
+    assert h3.others_stable is False and h.others_stable is True
 
 
 @pytest.mark.parametrize("viscosity", [0.005, 0.04])
