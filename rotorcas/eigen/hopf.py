@@ -34,7 +34,7 @@ held give, in the reduced coordinates, ``K(Omega) dq/dOmega = E^T dF/dOmega`` (K
 K_s + E^T K_b E as above), one solve with a matrix already formed; a central difference of
 two static solves would cost two solves and carry a truncation and round-off error of
 ~1e-7 into the Jacobian and into the transversality.  Newton's method then converges
-quadratically (4 or 5 steps from a modal start 15 % off).
+quadratically (5 or 6 steps on jeffcott.toml from a start 15-25 % off).
 
 The first Lyapunov coefficient
 ------------------------------
