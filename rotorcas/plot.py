@@ -18,6 +18,7 @@ __all__ = [
     "campbell_figure",
     "critical_speed_map_figure",
     "evolution_figure",
+    "hopf_figure",
     "journal_locus_figure",
     "mode_orbits",
     "mode_shape_figure",
@@ -771,3 +772,47 @@ def _journal_axis(jx: Any, eq: Any) -> None:
     jx.set_title(f"journal centres ({what})", fontsize="medium")
     jx.grid(alpha=0.3)
     jx.legend(fontsize="x-small", loc="upper center", bbox_to_anchor=(0.5, -0.14))
+
+
+def hopf_figure(h: Any, frequency_units: str = "rad/s", span: float = 0.03) -> Figure:
+    """The whirl onset of a :class:`rotorcas.eigen.hopf.HopfPoint` as a bifurcation diagram:
+    the whirl's semi-major axis at the reference journal against speed, within ``span``
+    (relative) of the onset.
+
+    The equilibrium (no whirl) is stable (solid) below the onset and unstable (dashed) above;
+    the whirl orbit born there is the leading order of the Hopf normal form,
+    ``rho = sqrt(-Re lambda' (Omega - Omega_H) / (omega l1))``: stable and solid above a
+    supercritical onset, unstable and dashed below a subcritical one, where it is the least
+    whirl that does not decay.  Valid near the onset only (the normal form's leading order),
+    which the title says.
+    """
+    u = unit_label(frequency_units)
+    fig = Figure(figsize=(7.0, 4.2), layout="constrained")
+    ax = fig.add_subplot()
+    w0 = h.speed
+    ref = h.reference_journal
+    lo, hi = w0 * (1 - span), w0 * (1 + span)
+    conv = from_rad_s(1.0, frequency_units)
+    ax.plot([lo * conv, w0 * conv], [0.0, 0.0], "-", color="C0", lw=2,
+            label="equilibrium, stable")
+    ax.plot([w0 * conv, hi * conv], [0.0, 0.0], "--", color="C0", lw=2,
+            label="equilibrium, unstable")
+    side = h.cycle_side
+    if side is not None:
+        grid = np.linspace(w0, hi if side == "above" else lo, 200)
+        rho = np.array([h.amplitude(float(w))[ref] for w in grid])
+        stable = side == "above"
+        ax.plot(grid * conv, 1e6 * rho, "-" if stable else "--", color="C3", lw=2,
+                label=f"whirl orbit, {'stable' if stable else 'unstable'} (normal form)")
+    ax.plot([w0 * conv], [0.0], "ks", ms=7, label=f"Hopf point, {h.kind}")
+    ax.set_xlim(lo * conv, hi * conv)
+    top = max(ax.get_ylim()[1], 1e-3)
+    ax.set_ylim(-0.05 * top, 1.08 * top)  # the equilibrium's line clear of the frame
+    ax.set_xlabel(f"spin speed ({u})")
+    ax.set_ylabel(f"whirl semi-major axis at x = {h.journal_x[ref]:g} m ($\\mu$m)")
+    ax.set_title(f"whirl onset at {from_rad_s(w0, frequency_units):.6g} {u}: {h.kind}, whirl "
+                 f"ratio {h.whirl_frequency_ratio:.3f}\n(leading order of the normal form: "
+                 "valid near the onset)", fontsize="medium")
+    ax.grid(alpha=0.3)
+    fig.legend(loc="outside lower center", ncol=2, fontsize="small")
+    return fig

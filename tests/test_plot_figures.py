@@ -321,3 +321,26 @@ def test_model_draws_springs_and_point_masses(figure_checks):
     np.testing.assert_allclose(_line(ax, "point_mass").get_xdata(), [0.4])
     assert {"10 kg", "1.5 kg"} <= {t.get_text() for t in ax.texts}
     assert not any("support" in t or "unbalance" in t for t in _legend(ax))
+
+
+def test_hopf_figure_draws_the_onset_and_the_whirl_born_there(figure_checks):
+    """hopf.png: the equilibrium stable then unstable, the unstable whirl orbit below
+    jeffcott's subcritical onset along the normal form's amplitude, every kind explained."""
+    h = rc.hopf(rc.load_problem(PROBLEMS / "jeffcott.toml").rotor,
+                speeds=(600.0, 1000.0))
+    fig = figure_checks.drawable(rc.plot.hopf_figure(h))
+    ax = fig.axes[0]
+    figure_checks.assert_inside(fig)
+    figure_checks.assert_no_overlap(fig)
+    figure_checks.assert_units(ax)
+    figure_checks.assert_legend_explains(ax)
+    whirl = next(ln for ln in ax.lines if ln.get_label().startswith("whirl orbit"))
+    assert whirl.get_linestyle() == "--" and "unstable" in whirl.get_label()
+    w, rho = (np.asarray(a, float) for a in whirl.get_data())
+    assert w.max() <= h.speed * (1 + 1e-12)  # below the onset: subcritical
+    np.testing.assert_allclose(rho, [1e6 * h.amplitude(s)[h.reference_journal] for s in w],
+                               rtol=1e-12)
+    stable, unstable = (next(ln for ln in ax.lines if ln.get_label() == f"equilibrium, {k}")
+                        for k in ("stable", "unstable"))
+    assert max(stable.get_xdata()) == min(unstable.get_xdata()) == pytest.approx(h.speed)
+    assert "subcritical" in ax.get_title() and f"{h.speed:.6g}" in ax.get_title()

@@ -640,12 +640,17 @@ class HopfPresenter(Presenter):
         return to_plain({
             "speed_rad_s": h.speed, "speed_rpm": from_rad_s(h.speed, "rpm"),
             "frequency_rad_s": h.frequency, "whirl_frequency_ratio": h.whirl_frequency_ratio,
-            "whirl": h.whirl, "transversality": h.transversality,
+            "whirl": h.whirl, "d_re_lambda_d_speed": h.transversality,
             "lyapunov_per_m2": h.lyapunov, "lyapunov_bound_per_m2": h.lyapunov_bound,
             "kind": h.kind, "cycle_side": h.cycle_side, "others_stable": h.others_stable,
             "eccentricity": [b.eccentricity for b in h.equilibrium.bearings],
             "reference_journal_x_m": float(h.journal_x[h.reference_journal]),
-            "iterations": h.iterations, "residual": h.residual})
+            "iterations": h.iterations, "relative_residual": h.residual})
+
+    def figures(self, h: HopfPoint, frequency_units: str = "rad/s") -> dict[str, Any]:
+        from ..plot import hopf_figure
+
+        return {"hopf": hopf_figure(h, frequency_units=frequency_units)}
 
     def table(self, h: HopfPoint) -> dict[str, np.ndarray]:
         axes = orbit_semi_axes(2.0 * h.journal_orbits)

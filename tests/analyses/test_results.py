@@ -28,6 +28,9 @@ QUICK = {
     "[sweep]": "[campbell]\nspeeds = [100.0, 900.0]\npoints = 4\nn_modes = 3\n\n[sweep]",
     "points = 111": "points = 31",
 }
+# jeffcott.toml's rotor with its [hopf] table alone
+ONSET = (PROBLEMS / "jeffcott.toml").read_text().split("\n[static]", 1)[0] + \
+    "\n[hopf]\nspeeds = [600.0, 1000.0]\n"
 DATA = PROBLEMS / "data" / "sarkar2010_measurements.csv"
 IDENTIFY = f'\n[identify]\ndata = "{DATA.as_posix()}"\noffsets = ["parallel_y", "angular_z"]\n'
 
@@ -42,7 +45,11 @@ def run(tmp_path_factory):
     root = tmp_path_factory.mktemp("quick")
     (root / "quick.toml").write_text(text)
     prob = rc.load_problem(root / "quick.toml")
-    summary = run_problem(prob, root / "run", quiet=True)
+    run_problem(prob, root / "run", quiet=True)
+    # the paper's rotor keeps its stability to 3000 rad/s: the whirl onset is jeffcott's,
+    # run into the same folder (its summary.json is merged into)
+    (root / "onset.toml").write_text(ONSET)
+    summary = run_problem(rc.load_problem(root / "onset.toml"), root / "run", quiet=True)
     return prob, root, summary
 
 
@@ -69,8 +76,10 @@ def results(run):
             probes=[(0.2205, 0.0, "bearing Y"), (0.2205, np.pi / 2, "bearing Z"),
                     (0.4745, 0.0, "disk Y"), (0.4745, np.pi / 2, "disk Z")],
             operating_range=(rc.rpm(4500.0), rc.rpm(5000.0))),
-        "identify": rc.identify(rotor, rc.identify.read_measurements(DATA),
+        "identify": rc.identify(rotor, rc.Measurements.read(DATA),
                                 offsets=("parallel_y", "angular_z")),
+        "hopf": rc.hopf(rc.load_problem(PROBLEMS / "jeffcott.toml").rotor,
+                        speeds=(600.0, 1000.0)),
     }
 
 

@@ -120,3 +120,17 @@ def test_a_slow_analysis_on_finite_films_prints_how_to_speed_it_up(tmp_path, cap
     monkeypatch.setattr(runner, "SLOW", 3600.0)
     assert main(["run", str(problem), "--out", str(tmp_path / "out2")]) == 0
     assert "hint:" not in capsys.readouterr().out
+
+
+def test_hopf_prints_the_onset_and_its_kind(tmp_path, capsys):
+    assert main(["hopf", str(PROBLEMS / "jeffcott.toml"), "--out", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    h = rc.hopf(rc.load_problem(PROBLEMS / "jeffcott.toml").rotor, speeds=(600.0, 1000.0))
+    assert f"hopf: whirl onset at {h.speed:.6g} rad/s" in out and "subcritical" in out
+    rho = 1e6 * float(h.amplitude(0.995 * h.speed)[h.reference_journal])
+    assert f"0.5 % below it its semi-major axis at x = 0.5 m is {rho:.3g} um" in out
+    import json
+
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())["hopf"]
+    assert s["kind"] == "subcritical" and s["speed_rad_s"] == pytest.approx(h.speed, rel=1e-12)
+    assert (tmp_path / "out" / "hopf.png").stat().st_size > 1000
