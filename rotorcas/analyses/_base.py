@@ -472,7 +472,7 @@ class Analysis:
     --------
     >>> from rotorcas.analyses import ANALYSES
     >>> list(ANALYSES)[:4], list(ANALYSES)[-1]
-    (['static', 'modal', 'campbell', 'response'], 'identify')
+    (['static', 'modal', 'campbell', 'hopf'], 'identify')
     >>> ANALYSES["modal"].options.keys()
     ['speed', 'n_modes']
     """
