@@ -19,8 +19,20 @@ from .._validate import fmt, suggest
 from ..errors import ModelError
 from ..units import parse_speed, to_rad_s
 
-__all__ = ["MAX_SPEED", "MAX_STEPS", "MIN_SPEED", "SPEED", "Analysis", "Context", "FlagValue",
-           "OptionError", "Options", "option", "speed_spellings"]
+__all__ = [
+    "MAX_SPEED",
+    "MAX_STEPS",
+    "MIN_SPEED",
+    "SPEED",
+    "Analysis",
+    "Context",
+    "FlagValue",
+    "OptionError",
+    "Options",
+    "figure_units_option",
+    "option",
+    "speed_spellings",
+]
 
 #: the fastest spin speed an option accepts, rad/s (about 10 million rpm: beyond any machine)
 MAX_SPEED = 1e6
@@ -117,6 +129,16 @@ def option(
         return field(metadata=meta)
     return field(default=default, metadata=meta)
 
+
+
+def figure_units_option(axis: str = "speed axis of the figure") -> Any:
+    """The ``frequency_units`` option of an analysis whose figure has a speed ``axis``: None
+    (the default) takes the run's unit (:meth:`Context.frequency_units`), so that the figures
+    of one run share one unit; :meth:`Context.figure_units` reads it for ``figure_kw``."""
+    from ..units import FREQUENCY_UNITS
+
+    return option(None, help=f"{axis} (default: the unit another table of the file states, "
+                  "else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
 
 def _kind(tp: Any) -> tuple[str, bool]:
     """(``"float" | "int" | "str" | "bool" | "floats" | "any"``, optional) of a type hint."""
@@ -410,6 +432,14 @@ class Context:
                 except ModelError:  # that table's own check reports it when it runs
                     continue
         return "rad/s"
+
+    def figure_units(self, name: str) -> dict[str, Any]:
+        """``{"frequency_units": unit}`` for the figures of analysis ``name`` once its
+        ``run`` has recorded its options (empty before): its own ``frequency_units``, else the
+        run's (:meth:`frequency_units`)."""
+        opts = self.options.get(name)
+        return {} if opts is None else {"frequency_units": self.frequency_units(
+            opts.frequency_units)}
 
     @property
     def rotor(self) -> Any:

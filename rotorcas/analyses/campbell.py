@@ -9,8 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..eigen.campbell import DEFAULT_POINTS, Campbell, campbell, campbell_speeds
-from ..units import FREQUENCY_UNITS
-from ._base import SPEED, Analysis, Context, Options, option
+from ._base import SPEED, Analysis, Context, Options, figure_units_option, option
 from ._common import check_speed_grid
 
 __all__ = ["ANALYSIS", "CampbellOptions"]
@@ -33,9 +32,7 @@ class CampbellOptions(Options):
     n_modes: int = option(8, help="branches tracked", ge=1, le=1000)
     order: float = option(1.0, help="critical speeds where frequency = order x speed", gt=0,
                           le=100)
-    frequency_units: str | None = option(
-        None, help="axes of the figure (default: the unit another table of the file states, "
-        "else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
+    frequency_units: str | None = figure_units_option("axes of the figure")
 
     def grid(self) -> np.ndarray:
         """The speeds the diagram is computed at, rad/s."""
@@ -49,11 +46,6 @@ def run(ctx: Context, opts: CampbellOptions) -> Campbell:
     ctx.options["campbell"] = opts
     return campbell(ctx.rotor, opts.speeds, n_modes=opts.n_modes, order=opts.order,
                     points=opts.points)
-
-
-def figure_kw(ctx: Context) -> dict[str, Any]:
-    opts = ctx.options.get("campbell")
-    return {} if opts is None else {"frequency_units": ctx.frequency_units(opts.frequency_units)}
 
 
 def echo(c: Campbell, summary: dict[str, Any]) -> list[str]:
@@ -70,4 +62,4 @@ def echo(c: Campbell, summary: dict[str, Any]) -> list[str]:
 
 ANALYSIS = Analysis("campbell", CampbellOptions, campbell, run,
                     help="Campbell diagram with stability and critical speeds", echo=echo,
-                    figure_kw=figure_kw)
+                    figure_kw=lambda ctx: ctx.figure_units("campbell"))

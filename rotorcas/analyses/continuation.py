@@ -8,8 +8,7 @@ from typing import Any
 
 from ..dynamics import NONLINEARITIES
 from ..periodic.continuation import Branch, continuation
-from ..units import FREQUENCY_UNITS
-from ._base import SPEED, Analysis, Context, OptionError, Options, option
+from ._base import SPEED, Analysis, Context, OptionError, Options, figure_units_option, option
 from ._common import duration
 
 __all__ = ["ANALYSIS", "ContinuationOptions"]
@@ -36,9 +35,7 @@ class ContinuationOptions(Options):
                         lt=1)
     allow_partial: bool = option(False, help="a branch that stops before the end speed is a "
                                  "result (exit 0), not a failure (exit 3)")
-    frequency_units: str | None = option(
-        None, help="speed axis of the figure (default: the unit another table of the file "
-        "states, else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
+    frequency_units: str | None = figure_units_option()
 
     def check(self) -> None:
         if self.speeds[0] == self.speeds[1]:
@@ -84,11 +81,6 @@ def run(ctx: Context, opts: ContinuationOptions) -> Branch:
                         progress=ctx.bar("continuation", start=speeds[0]), **kw)
 
 
-def figure_kw(ctx: Context) -> dict[str, Any]:
-    opts = ctx.options.get("continuation")
-    return {} if opts is None else {"frequency_units": ctx.frequency_units(opts.frequency_units)}
-
-
 def echo(br: Branch, s: dict[str, Any]) -> list[str]:
     wall = s.get("wall_time_s")
     took = f" in {duration(wall)}" if wall is not None else ""
@@ -102,4 +94,5 @@ def echo(br: Branch, s: dict[str, Any]) -> list[str]:
 
 ANALYSIS = Analysis("continuation", ContinuationOptions, continuation, run,
                     help="follow the periodic orbit over speed: folds, period doubling, whirl",
-                    echo=echo, incomplete=incomplete, figure_kw=figure_kw)
+                    echo=echo, incomplete=incomplete,
+                    figure_kw=lambda ctx: ctx.figure_units("continuation"))

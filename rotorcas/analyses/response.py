@@ -22,8 +22,15 @@ from ..errors import ModelError
 from ..probes import AXES
 from ..response import UnbalanceResponse, unbalance_response
 from ..response.result import AMPLITUDE_KINDS, parse_probes
-from ..units import FREQUENCY_UNITS
-from ._base import SPEED, Analysis, Context, OptionError, Options, option
+from ._base import (
+    SPEED,
+    Analysis,
+    Context,
+    OptionError,
+    Options,
+    figure_units_option,
+    option,
+)
 from ._common import check_speed_grid, speed_grid
 
 __all__ = ["ANALYSIS", "ResponseOptions", "parse_probe_table"]
@@ -104,9 +111,7 @@ class ResponseOptions(Options):
     shape_speed: float | None = option(None, help="speed of the deflected-shape figure "
                                        "(default: the first response peak)", unit="rad/s",
                                        ge=0, **SPEED)
-    frequency_units: str | None = option(
-        None, help="speed axis of the figures (default: the unit another table of the file "
-        "states, else rad/s: one unit for the figures of a run)", choices=FREQUENCY_UNITS)
+    frequency_units: str | None = figure_units_option("speed axis of the figures")
 
     def grid(self) -> np.ndarray:
         """The speeds the response is computed at, rad/s."""
@@ -143,7 +148,7 @@ def figure_kw(ctx: Context) -> dict[str, Any]:
     opts = ctx.options.get("response")
     if opts is None:
         return {}
-    kw: dict[str, Any] = {"frequency_units": ctx.frequency_units(opts.frequency_units)}
+    kw: dict[str, Any] = ctx.figure_units("response")
     if opts.shape_speed is not None:
         kw["speed"] = opts.shape_speed
     kw["rotor"] = ctx.rotor  # the deflected shape draws its disks and springs
