@@ -35,8 +35,8 @@ from ._validate import bounded
 from .errors import ModelError
 
 __all__ = ["INT", "KINDS", "LIST", "NUM", "PAIR", "STR", "TABLE", "declared", "degree_keys",
-           "describe_range", "from_degrees", "held", "keys", "note", "param", "ranged",
-           "records", "table", "within"]
+           "degree_notes", "degree_schema", "describe_range", "from_degrees", "held", "keys",
+           "note", "param", "ranged", "records", "table", "within"]
 
 NUM, STR, LIST, TABLE, INT, PAIR = "number", "string", "list of numbers", "table", "integer", "pair"
 KINDS = (NUM, STR, LIST, TABLE, INT, PAIR)
@@ -95,6 +95,14 @@ def degree_notes(cls: Any) -> dict[str, tuple[str, str]]:
     """``{"<name>_deg": (unit, help)}`` of the declared angles, for the documentation."""
     return {alt: ("deg", f"{name} in degrees (instead of {name}, rad)")
             for alt, name in degree_keys(cls).items()}
+
+
+def degree_schema(cls: Any) -> dict[str, tuple[str, bool]]:
+    """``{"<name>_deg": (kind, False)}`` of the declared angles: the optional keys that give
+    them in degrees, of the angle's own kind (a number or a pair), as :func:`keys` gives
+    the fields."""
+    kinds = keys(cls)
+    return {alt: (kinds[name][0], False) for alt, name in degree_keys(cls).items()}
 
 
 def degree_keys(cls: Any) -> dict[str, str]:

@@ -90,9 +90,9 @@ def _keys() -> tuple[dict[str, tuple[str, bool]], dict[str, tuple[str, str]]]:
                 notes[key] = _note(owner, key, users)
     for name in FILE_MODELS:  # an angle in degrees, as <key>_deg
         for cls in model_classes(name):
-            for alt, key in schema.degree_keys(cls).items():
+            for alt, entry in schema.degree_schema(cls).items():
                 if alt not in keys:
-                    keys[alt] = (keys[key][0], False)
+                    keys[alt] = entry
                     notes[alt] = schema.degree_notes(cls)[alt]
     keys["fit"] = (STR, False)
     notes["fit"] = ("", "load-deflection table (CSV, relative to the file): the fitted F-hat "

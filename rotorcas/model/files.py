@@ -95,8 +95,7 @@ _RECORDS: dict[str, type] = {**{name: t.record for name, t in SINGLES.items()},
 #: help)}}``, the documentation's, of every table above
 #: (an angle, unit rad, may also be given as ``<key>_deg``: :data:`DEGREES`)
 DEGREES = {name: schema.degree_keys(cls) for name, cls in _RECORDS.items()}
-KEYS = {name: {**schema.keys(cls), **{alt: (schema.keys(cls)[key][0], False)
-                                       for alt, key in DEGREES[name].items()}}
+KEYS = {name: {**schema.keys(cls), **schema.degree_schema(cls)}
         for name, cls in _RECORDS.items()}
 NOTES = {name: {**{key: schema.note(cls, key) for key in schema.keys(cls)},
                 **schema.degree_notes(cls)} for name, cls in _RECORDS.items()}
