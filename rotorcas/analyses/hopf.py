@@ -6,10 +6,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..eigen.campbell import DEFAULT_POINTS, campbell_speeds
+from ..eigen.campbell import DEFAULT_POINTS
 from ..eigen.hopf import HopfPoint, hopf
-from ..units import FREQUENCY_UNITS, from_rad_s
-from ._base import SPEED, Analysis, Context, Options, option
+from ..units import from_rad_s
+from ._base import SPEED, Analysis, Context, Options, figure_units_option, option
 from ._common import check_speed_grid
 
 __all__ = ["ANALYSIS", "HopfOptions"]
@@ -28,9 +28,7 @@ class HopfOptions(Options):
                                 ge=2, le=100_000)
     tol: float = option(1e-11, help="Newton tolerance on the defining system (relative)",
                         gt=0, lt=1e-3)
-    frequency_units: str | None = option(
-        None, help="axis of the figure (default: the unit another table of the file states, "
-        "else rad/s)", choices=FREQUENCY_UNITS)
+    frequency_units: str | None = figure_units_option()
 
     def check(self) -> None:
         check_speed_grid(self.speeds, self.points)
@@ -38,12 +36,7 @@ class HopfOptions(Options):
 
 def run(ctx: Context, opts: HopfOptions) -> HopfPoint:
     ctx.options["hopf"] = opts
-    return hopf(ctx.rotor, speeds=campbell_speeds(opts.speeds, opts.points), tol=opts.tol)
-
-
-def figure_kw(ctx: Context) -> dict[str, Any]:
-    opts = ctx.options.get("hopf")
-    return {} if opts is None else {"frequency_units": ctx.frequency_units(opts.frequency_units)}
+    return hopf(ctx.rotor, speeds=opts.speeds, points=opts.points, tol=opts.tol)
 
 
 def echo(h: HopfPoint, s: dict[str, Any]) -> list[str]:
@@ -66,4 +59,4 @@ def echo(h: HopfPoint, s: dict[str, Any]) -> list[str]:
 
 ANALYSIS = Analysis("hopf", HopfOptions, hopf, run,
                     help="whirl onset as a Hopf point, supercritical or subcritical",
-                    echo=echo, figure_kw=figure_kw)
+                    echo=echo, figure_kw=lambda ctx: ctx.figure_units("hopf"))

@@ -337,6 +337,7 @@ def hopf(
     speed: float | None = None,
     *,
     speeds: Any = None,
+    points: int | None = None,
     frequency: float | None = None,
     tol: float = 1e-11,
     max_iter: int = 30,
@@ -355,6 +356,10 @@ def hopf(
     speeds : array_like, optional
         Instead of ``speed``: a Campbell diagram over these speeds
         (:func:`~rotorcas.campbell`) supplies the start, its first instability onset.
+    points : int, optional
+        With ``speeds = (first, last)``: the diagram's number of speeds, as
+        :func:`~rotorcas.campbell` reads it (default
+        :data:`~rotorcas.eigen.campbell.DEFAULT_POINTS`).
     frequency : float, optional
         A guess of the whirl frequency (rad/s whatever ``units``), to pick the mode.
     tol : float
@@ -396,7 +401,7 @@ def hopf(
     >>> round(float(1e6 * h.amplitude(1.002 * h.speed)[0]), 1)  # um, 0.2 % above the onset
     4.5
     """
-    from ..units import parse_speed, speeds_to_rad_s, to_rad_s
+    from ..units import parse_speed, to_rad_s
     from .modes import modal
 
     model = rotor.model
@@ -414,8 +419,8 @@ def hopf(
     if speeds is not None:
         from .campbell import campbell
 
-        grid = speeds_to_rad_s(speeds, units, "hopf speeds")
-        camp = campbell(rotor, grid)
+        camp = campbell(rotor, speeds, units=units, points=points)
+        grid = camp.speeds
         losing = [o for o in camp.instability_onset if not o.gains]
         if not losing:
             raise ModelError(
