@@ -10,8 +10,9 @@ integrator pays), with the ratio to the short bearing (cylindrical, L/D = 1).
 Part 2 (issue 25, item 5): for every bore (cylindrical, pocket, three-lobe, three-lobe-
 offset, elliptical, offset-halves, axial-groove fed at 0.1 MPa), L/D = 0.5, and every model
 (the "gumbel" default, the previous "gumbel" default, plain 72 x 16, the "reynolds" edge
-film, 72 x 8 extrapolated along x with 72 x 4, the "reynolds" default, plain 48 x 8 (54 x 8
-grooved), and, cylindrical bore only, the table of the gumbel default), at eps =
+film, 72 x 8 extrapolated along x with 72 x 4, the "reynolds" default, 48 x 8 (54 x 8
+grooved) with the step faces' pressures as unknowns, the same grid cells only (the former
+default), and, cylindrical bore only, the table of the gumbel default), at eps =
 0.3, 0.6, 0.9: force + Jacobian time per call (the minimum over repeats: the machine is
 shared) and the error of the load (magnitude, %) and of the attitude (deg), at the journal
 direction -50 deg and the worst of the directions -90 to 90 deg by 15, against the converged
@@ -25,8 +26,7 @@ part of the cost, where the time of a shared machine is not):
   216 x 12 (regular order 2 there), and no Richardson step around the bore, where the error
   is second order but irregular (the film's ends fall anywhere among the cells); its
   difference from the same film on 108 x 12 is printed as a check (about three times the
-  reference's own error where the order is 2; first order next to the offset lobes'
-  steps, where the reference is as uncertain as that difference).
+  reference's own error where the order is 2).
 
 The goals side by side: every bore's default within 1 ms for force + Jacobian and within
 0.2 % in load and 0.1 deg in attitude; the table within 50 us.  The references take about
@@ -41,17 +41,17 @@ Measured (2-core machine shared with other jobs, issue 25): the former "gumbel" 
 and up to 0.8 deg (pocket, offset-halves, grooves at eps 0.9), 270-520 us; the default now,
 the extrapolated 120 x 12 with edge nodes (144 x 12 grooved), within 0.08 % and 0.035 deg on
 every bore at every eps and direction, 480-790 us (240 thousand instructions against 156
-for the plain 72 x 16, 293 for it before its kernels were made leaner); the "reynolds"
-default 0.1-2.2 % at -50 deg, up to 8.6 % and 2 deg over the directions (first order; its
-own 16x reference moved 0.07-1.9 % from the 4x grid), 530-1000 us; the table 38-40 us and
-within 0.003 %.  The "reynolds" edge film (load average 0.6-1.6 on the shared machine):
-worst over the directions 0.25 % / 0.11 deg (cylindrical), 0.6 % / 0.21 deg (three-lobe,
-elliptical), 1.5-1.6 % / 0.25-0.83 deg (pocket, offset-halves, grooves), 2.9 % / 0.74 deg
-(offset lobes), at 1340-1910 us; the default, plain 48 x 8, 0.34 %, 2.2-2.3 %, 6.8-9.0 %,
-5.3 % against the same reference, at 470-500 us (the edge film is not the default: Newmark's
-Newton loop stalls on its sqrt(p) film ends, FiniteBearing's ``grid`` notes); the
-references themselves move 0.09-0.10 % (cylindrical, lobed), 0.6-0.7 % (pocket,
-offset-halves, grooves) and 1.3 % (offset lobes) from 108 x 12.
+for the plain 72 x 16, 293 for it before its kernels were made leaner); the table 38-40 us and
+within 0.003 %.  The "reynolds" films (their references re-made with the step faces'
+pressures as unknowns, which put the offset lobes' reference within 0.25 % of 108 x 12, 1.3 %
+before), worst over the directions: the default 48 x 8 0.34 % / 0.1 deg (cylindrical),
+2.3-2.4 % / 0.45 deg (lobed, elliptical), 2.5-3.3 % / 0.55-0.95 deg (pocket, offset-halves,
+grooves), 400-430 us; the cells-only 48 x 8 the same on the smooth bores and 5.0 % (offset
+lobes), 6.8 % (pocket), 7.0 % (grooves) and 9.0 % (offset-halves), 370-435 us; the edge film
+72 x 8 0.05 %, 0.76-0.79 % and 1.5-1.9 % at 960-1340 us (within 0.2 % / 0.1 deg at eps 0.3 and
+0.6 but on the pocket, offset-halves and grooves at eps 0.6); the references move 0.15 %
+(cylindrical), 0.23-0.25 % (lobed, elliptical) and 0.58-0.75 % (pocket, offset-halves,
+grooves) from 108 x 12.
 
 Run: ``PYTHONPATH=. python benchmarks/bench_finite.py [--refresh]``
 """
@@ -86,9 +86,9 @@ def costs() -> None:
     cases.append(("gumbel (72, 16), the former default",
                   rc.FiniteBearing("cylindrical", grid=(72, 16), **KW)))
     edge = dict(quadrature="edges", extrapolation="richardson")
-    for grid, extra in [((72, 8), edge), (None, {}), ((72, 16), {})]:
-        name = {None: "default (48, 8)", (72, 8): "edge film (72, 8) x-richardson"}.get(
-            grid, str(grid))
+    for grid, extra in [((72, 8), edge), (None, {}), ((48, 8), {}), ((72, 16), {})]:
+        name = {None: "default (48, 8) edges", (72, 8): "edge film (72, 8) x-richardson",
+                (48, 8): "(48, 8) cells only"}.get(grid, str(grid))
         cases.append((f"reynolds {name}", rc.FiniteBearing("cylindrical", grid=grid,
                                                            cavitation="reynolds", **extra,
                                                            **KW)))
@@ -221,7 +221,10 @@ def accuracy(refresh: bool) -> None:
                   ("reynolds edge film", bearing(kind, grid=(72, 8), cavitation="reynolds",
                                                  quadrature="edges",
                                                  extrapolation="richardson"), "reynolds_ref"),
-                  ("reynolds default", bearing(kind, cavitation="reynolds"), "reynolds_ref")]
+                  ("reynolds default", bearing(kind, cavitation="reynolds"), "reynolds_ref"),
+                  ("reynolds cells only", bearing(kind, cavitation="reynolds",
+                                                  grid=(54 if kind == "axial-groove" else 48,
+                                                        8)), "reynolds_ref")]
         if kind == "cylindrical":
             models.append(("tabulated default",
                            rc.bearings.TabulatedBearing(models[0][1]), "gumbel"))

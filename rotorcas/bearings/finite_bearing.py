@@ -37,12 +37,13 @@ _DEFAULT_GRID = {"gumbel": (120, 12), "reynolds": (48, 8), "elrod-adams": (48, 8
 # groove edges in the force, meets 0.2 % in load and 0.1 deg in attitude up to eps 0.9 on
 # every bore at 0.7-1.0 times the cost of the former default, plain 72 x 16
 # (benchmarks/bench_finite.py prints both)
-_DEFAULT_FILM = {"extrapolation": "richardson", "quadrature": "edges"}
-# "reynolds": 72 x 8 with the edge film (face nodes, the film's ends within their cells, the
-# steps' one-sided fluxes) extrapolated along x only with 72 x 4 (its error around the bore
-# is second order but not regular: the film's ends fall anywhere among the cells); 1.4-6
-# times closer than the former default, plain 48 x 8, at the worst state of every bore, at
-# three times its cost (1.3-1.9 ms; benchmarks/bench_finite.py)
+_DEFAULT_FILM = {"gumbel": {"extrapolation": "richardson", "quadrature": "edges"},
+                 "reynolds": {"extrapolation": "none", "quadrature": "edges"}}
+# "reynolds": the plain 48 x 8 with the step faces' pressures as unknowns and nodes of the
+# force ("edges"), at about the cells-only film's cost and 2.1-2.8 times closer to the
+# converged film next to the steps and grooves, the same on the smooth bores; the edge film
+# (72 x 8 extrapolated along x with 72 x 4) is 1.5-7 times closer again at three times the
+# cost and is an option (benchmarks/bench_finite.py)
 
 
 @dataclass(frozen=True)
@@ -115,8 +116,8 @@ class FiniteBearing(JournalBearing):
         intervals along the full length (even, >= 2; the mid-plane symmetry halves the work).
         Default for "gumbel": (120, 12) extrapolated with (60, 6) and the edge quadrature
         (``extrapolation`` and ``quadrature`` default to "richardson" and "edges" without a
-        grid, to "none" and "centres" with one); for "reynolds" and "elrod-adams" the plain
-        (48, 8); for an axial-groove bore n_theta moves up to the next value that fits its
+        grid, to "none" and "centres" with one); for "reynolds" (48, 8) with the edge
+        quadrature, not extrapolated; for "elrod-adams" the plain (48, 8); for an axial-groove bore n_theta moves up to the next value that fits its
         grooves, and its half for an extrapolated "gumbel" film ((144, 12) and (54, 8) for
         the default grooves).  The scheme is second order (observed 2.0 on smooth bores;
         near steps and grooves with ``quadrature="edges"``).  Errors against the converged
@@ -129,20 +130,21 @@ class FiniteBearing(JournalBearing):
         cylindrical bore (eps 0.3-0.9), up to 1-1.3 % and 0.34 deg on the lobed bores and
         1.7-5.5 % and 0.85 deg on the pocket, offset-halves and grooved bores
         (``benchmarks/bench_finite.py``, ``benchmarks/bench_finite_grids.py``).  For
-        "reynolds" the edge film, ``grid=(72, 8), quadrature="edges",
-        extrapolation="richardson"`` (along x, with (72, 4)), against the same film on
-        216 x 24 extrapolated along x (L/D 0.5, journal directions -90 to 90 deg by 15, the
-        worst of eps 0.3-0.9): 0.25 % and 0.11 deg on the cylindrical bore, 0.6 % and 0.21
-        deg on the three-lobe and elliptical bores, 1.5-1.6 % and 0.25-0.83 deg on the
-        pocket, offset-halves and grooved bores, 2.9 % and 0.74 deg on the offset lobes,
-        where the plain default (48, 8) is 0.34 %, 2.2-2.3 %, 6.8-9.0 % and 5.3 % off, at
-        1.3-1.9 ms for force + Jacobian (three times the plain film's).  It is not the
-        default: it locates the film's ends by ``sqrt(p)``, whose derivative is unbounded as
-        an end node's pressure falls to zero, and Newmark's Newton loop stalls on it (at
-        1e-10 m on ``examples/elrod_adams_film.py``'s rotor at 500 rad/s, where the plain
-        film converges).  The issue's goal, 0.2 % and 0.1 deg at 1 ms, is met by neither:
-        around the bore the Swift-Stieber error is second order but irregular, and first
-        order next to the offset lobes' steps (:mod:`rotorcas.bearings.reynolds`).
+        "reynolds" (L/D 0.5, journal directions -90 to 90 deg by 15, eps 0.3-0.9, against
+        the edge film on 216 x 24 extrapolated along x, itself within 0.15-0.75 %): the
+        default (48, 8) with the step faces (``quadrature="edges"``) within 0.34 % and 0.1
+        deg on the cylindrical bore, 2.3-2.4 % and 0.45 deg on the lobed and elliptical
+        ones, 2.5-3.3 % and 0.55-0.95 deg on the pocket, offset-halves and grooved bores,
+        at 400-430 us for force + Jacobian (the cells-only (48, 8), the former default:
+        the same on the smooth bores, 5-9 % and 1.1-2.1 deg next to steps and grooves);
+        the edge film, ``grid=(72, 8), quadrature="edges", extrapolation="richardson"``
+        (along x, with (72, 4)), within 0.2 % and 0.1 deg on most bores up to eps 0.6,
+        0.05 % on the cylindrical bore at eps 0.9, 0.76-0.79 % and 0.12 deg on the lobed
+        and elliptical bores and 1.5-1.9 % and 0.5 deg next to steps and grooves at eps
+        0.9, at 1.0-1.3 ms.  The issue's goal, 0.2 % and 0.1 deg at 1 ms up to eps 0.9, is
+        met by neither: around the bore the Swift-Stieber error is second order but
+        irregular (the film's ends fall anywhere among the cells;
+        :mod:`rotorcas.bearings.reynolds`).
     cavitation : {"gumbel", "reynolds", "elrod-adams"}
         "gumbel": the full-film solution clipped at p = 0, as ShortBearing does (exact
         discrete solve by sine modes along x).  "reynolds": Swift-Stieber, p >= 0 with the
@@ -197,11 +199,13 @@ class FiniteBearing(JournalBearing):
         orders 1.4-1.6 at 36-144 cells and is 3-18 % of the load at 72 cells next to a
         pocket's dam at eps 0.9; "edges" restores order 2 and costs a node per edge.  The
         same on smooth bores.  "reynolds": "centres" is the trapezoid rule on the cell
-        centres; "edges" adds the face nodes on the steps and groove edges, integrates the
-        film's ends within their cells (``p ~ c s^2`` next to a Swift-Stieber end) and gives
-        a step whose one side cavitates the flux of a film that ends on it (the two-sided
-        face flux is first order there: 5 % of the load at 48 cells with the journal towards
-        the pocket at eps 0.3, order 1.6-2.2 with "edges").
+        centres of the cells-only scheme; "edges" (the default without a grid) makes the
+        pressure on each step face an unknown of the complementarity problem, so the film
+        may end on a step, and a node of the trapezoid rule, with the groove edges at the
+        groove's pressure.  Where the film covers a step the two are one scheme; where it
+        ends there the cells-only scheme puts its end at the far cell's centre, first order
+        (5.5 % of the load at 48 cells with the journal towards the pocket at eps 0.3;
+        "edges" 1.5 %, order 2 with the film's other end's irregular share).
 
     Examples
     --------
@@ -220,7 +224,8 @@ class FiniteBearing(JournalBearing):
     grid: tuple[int, int] | None = param(
         None, kind=LIST, help="[n_theta, n_axial]: cells around the bore, even intervals along "
                               "it (default [120, 12] for gumbel, extrapolated with its half and "
-                              "the edge quadrature; [48, 8] for reynolds and elrod-adams)")
+                              "the edge quadrature; [48, 8] for reynolds, with the edge "
+                              "quadrature, and elrod-adams)")
     cavitation: str = param("gumbel", kind=STR, help="gumbel (the full film clipped at p = 0), "
                                                      "reynolds (Swift-Stieber) or elrod-adams "
                                                      "(mass-conserving)")
@@ -239,25 +244,21 @@ class FiniteBearing(JournalBearing):
     quadrature: str | None = param(
         None, kind=STR, help="centres (the force from the cell-centre pressures) or edges "
                              "(and the face pressures at steps and groove edges; reynolds: "
-                             "and the film's ends within their cells, the steps' one-sided "
-                             "fluxes; default: edges on the default grid, centres on a "
-                             "given one)")
+                             "the step faces' pressures unknowns of the film, so that it may "
+                             "end on a step; default: edges on the default grid, centres on "
+                             "a given one)")
 
     def __post_init__(self) -> None:
         super().__post_init__()
         choice("cavitation", self.cavitation, CAVITATION)
-        # only "gumbel" defaults to the extrapolated edge film: Swift-Stieber's edge film
-        # locates its ends by sqrt(p), whose derivative is unbounded as an end node's
-        # pressure falls to zero, and Newmark's Newton loop stalls on it (at 1e-10 m on the
-        # example's rotor at 500 rad/s, where the plain film converges); it is an option
-        # (quadrature="edges", extrapolation="richardson"); the Elrod-Adams film has neither
-        plain = self.grid is not None or self.cavitation != "gumbel"
+        # the default grid takes its film's extrapolation and quadrature, a given grid the
+        # plain scheme ("none", "centres"); the Elrod-Adams film has neither
+        default = _DEFAULT_FILM.get(self.cavitation) if self.grid is None else None
         if self.extrapolation is None:
             object.__setattr__(self, "extrapolation",
-                               "none" if plain else _DEFAULT_FILM["extrapolation"])
+                               default["extrapolation"] if default else "none")
         if self.quadrature is None:
-            object.__setattr__(self, "quadrature",
-                               "centres" if plain else _DEFAULT_FILM["quadrature"])
+            object.__setattr__(self, "quadrature", default["quadrature"] if default else "centres")
         choice("quadrature", cast(str, self.quadrature), QUADRATURE)
         if self.cavitation == "elrod-adams" and (self.quadrature != "centres"
                                                  or self.extrapolation != "none"):
@@ -511,9 +512,13 @@ class FiniteBearing(JournalBearing):
         288 x 64 extrapolated reference to 0.96-1.00 of it at L/D 0.5 and 1, eps 0.3-0.9, on
         the plain 72 x 16; on coarser grids it underestimates at high eccentricity
         (0.6 of the error at 36 x 8, eps 0.9), where 18 cells are not yet in the asymptotic
-        range.  For "reynolds" the film's edge moves by whole cells and the force converges
-        at about first order, not monotonically: the estimate (order 1) is an indication,
-        not a bound.
+        range.  For "reynolds" (order 2 with ``quadrature="edges"``, 1 with "centres") the
+        film's ends fall anywhere among the cells and the error is not monotone in the grid:
+        the estimate is an indication, not a bound.  On the default (48, 8), against (24, 4),
+        over every bore, eps 0.3-0.9 and directions -90 to 90 deg at L/D 0.5, it was
+        0.4-6 times the error (median 1.0-1.6; 0.1 of it at worst on the offset lobes); on
+        the edge film (72, 8) extrapolated along x, against (144, 16), 0.6-3.3 times
+        (median 1.1-1.3).
 
         For an extrapolated film (``extrapolation="richardson"``) the comparison is with the
         next finer extrapolated film, twice the cells each way (its pair the grid and its

@@ -47,14 +47,12 @@ corner: an error of the order of the kink times the cell whose coefficient, at t
 resolutions in use, is far from its asymptotic value (observed orders 1.4-1.6 and errors of
 3-18 % on 72 cells near a pocket's dam or a groove edge at eps 0.9).  With the face nodes the
 observed order is 2 from 36-96 cells (``tests/bearings/test_finite_grid_default.py``).
-Swift-Stieber: ``P >= 0``, and by default (``edges=False``, ``quadrature="centres"``) the force
-is the periodic trapezoid rule on the cell centres around the bore and Simpson's rule along x.
-With ``edges=True`` (``FiniteBearing(quadrature="edges")``, the default film) the step and
-groove-edge faces are nodes as for Guembel, and the film's ends are located within their
-cells (:func:`_swift_stieber_force`): next to a Swift-Stieber end ``p = dp/dn = 0``, so
-``p ~ c s^2`` and ``sqrt(p)`` is linear; its extrapolation from the last two film nodes puts
-the end and integrates the tail exactly.  The same option gives the steps the fluxes of a
-film that ends on them (:func:`_step_film_ends`).
+Swift-Stieber: ``P >= 0``; with ``edges=False`` (``FiniteBearing(quadrature="centres")``) the
+force is the periodic trapezoid rule on the cell centres around the bore and Simpson's rule
+along x.  With ``edges=True`` (``quadrature="edges"``, the default film) the pressure on each
+step face is an unknown of the problem (:func:`system_sx` with ``faces``, the cells reaching it
+through their half cells) and a node of the trapezoid rule, and the groove edges are nodes at
+the groove's pressure.
 
 Guembel cavitation, the exact discrete solve
 --------------------------------------------
@@ -76,7 +74,7 @@ M-matrix of the discrete operator, negated) is solved by the primal-dual active-
 an MX graph: each iteration solves the film equations on the film nodes with ``P = 0`` on the
 cavitated ones (sparse LU).  For an M-matrix the iteration converges monotonically in a
 finite number of steps and then stays put, so the unrolled graph returns the exact discrete
-solution once enough iterations are unrolled (:func:`lcp_residual` checks it).  The active
+solution once enough iterations are unrolled (``FiniteBearing.lcp_status`` checks it).  The active
 set enters through comparisons, whose derivative is zero: CasADi differentiates the final
 linear solve at its fixed active set, which is the derivative of the discrete Swift-Stieber
 model wherever the active set does not change (everywhere but on a set of measure zero; the
@@ -90,18 +88,28 @@ issue 25, item 5):
 - along x, central differences, regular order 2 (1.85-2.17 on the cylindrical, pocket and
   offset-halves bores): the force extrapolates along x (``FiniteBearing(extrapolation=
   "richardson")`` for "reynolds": the grid and half its axial intervals);
-- at a step whose one side cavitates, the two-sided face flux: first order (0.85-0.98 with
-  the journal towards the pocket at eps 0.3, 5 % of the load at 48 cells); the film side's
-  flux (``edges=True``) makes it 1.6-2.2;
+- at a step whose one side cavitates, the face pressure eliminated (the Rayleigh-step flux
+  between the two cells): first order (0.1-0.7 with the journal towards the pocket at eps
+  0.3 from 24 to 384 cells, 5.5 % of the load at 48 cells), because it puts the film's end at
+  the far cell's centre.  With the face's pressure an unknown of its own (``edges=True``) the
+  complementarity problem lets the film end on the face, ``P_f = 0``, with its flux from
+  the film side, and the order is 2 plus the other end's irregular share (2.0-2.4 there,
+  1.6-2.0 on the offset-halves bore).  Wherever ``P_f > 0`` the two are one scheme
+  (eliminating ``P_f`` gives the Rayleigh-step flux), so nothing changes away from the steps'
+  film ends.  It also keeps the force continuous: the first version (issue 25) switched a
+  one-sided flux on by the far cell's state and jumped by up to 3.5 % of the load where the
+  film's end moved onto a step (offset-halves, eps 0.9), which stalled Newmark's Newton loop;
+- the same on the offset-lobe bore (steps of 0.87 of the clearance where films end and
+  re-form), where the cells-only film's observed order was 1.1-1.4: the step faces bring its
+  worst error over the journal's directions from 5.3 % to 2.4 % at 48 x 8;
 - the trapezoid rule across the film's ends, which cuts the ``c s^2`` tail wherever the end
   falls among the cells: second order but irregular (observed 0.6-3.9 on the cylindrical
-  bore); the sub-cell tail lowers the error at 48-96 cells to 0.4-0.6 of the trapezoid's in
-  three of four cases measured (1.1-1.3 times in the fourth) but leaves it irregular, because
-  the discrete obstacle problem itself puts the end on a node (the pressure's error near
-  it is ``c delta^2``, delta the end's distance to the node, a fraction of the cell squared
-  that varies with the state): the error around the bore does not cancel by Richardson;
-- on the offset-lobe bore (steps of 0.87 of the clearance where films end and re-form) an
-  error of observed order 1.1-1.4 remains with either quadrature (not resolved here).
+  bore), because the discrete obstacle problem itself puts the end on a node (the pressure's
+  error near it is ``c delta^2``, delta the end's distance to the node, a fraction of the cell
+  squared that varies with the state): the error around the bore does not cancel by
+  Richardson.  A tail located by ``sqrt(p)`` from the last two film nodes (tried in issue 25)
+  made the force jump where an end crossed a node (the trapezoid's share of the last segment
+  against the tail's, ``p h / 6``) and was removed.
 """
 
 from __future__ import annotations
@@ -359,54 +367,6 @@ def _jump(bore: Bore, g: FilmGrid, i: int) -> float:
     return hr - hl if abs(hr - hl) > 1e-9 * (abs(hl) + abs(hr)) else 0.0
 
 
-def _step_film_ends(bore: Bore, g: FilmGrid, y, z, speed):
-    """The one-sided fluxes of a step whose one side cavitates, for :func:`reynolds_functions`:
-    ``(ahead, behind)``, each ``{cell: (d_diag, d_src, other)}`` with ``other`` the cell on the
-    far side of the step face: the change of the cell's diagonal and source (the row before
-    the mid-plane halving and the sign of ``A P = f``: ``diag += d_diag``, ``src += d_src``)
-    when the cell is film and ``other`` is cavitated.
-
-    The face flux of the module notes holds with film on both sides of the face.  With one
-    side cavitated the film ends on the face (at a diverging step the Couette flow the thin
-    side carries cannot fill the thick one: ``p`` falls to 0 on the face with a finite
-    slope; the film downstream of a step re-forms on it), but for the thick side's film
-    upstream of a converging step, whose pressure peaks on the step: the flux is the film
-    side's, ``q = 6 Omega H - H^3 (P_face - P_i) /
-    (dtheta / 2)`` with ``P_face = 0``, i.e. ``k = 2 H^3``, ``H* = H`` of the film side, as
-    next to a groove.  The two-sided formula instead puts the zero at the far cell's centre
-    through the combined conductance and takes ``H*`` between the two sides, an error of
-    the order of the cell (observed order 1.0 with the journal towards a pocket at eps 0.3;
-    with the film side's flux 1.6-2.2)."""
-    ahead: dict[int, tuple] = {}
-    behind: dict[int, tuple] = {}
-    n = g.n_theta
-    for i in _edge_faces(bore, g):
-        j = (i + 1) % n
-        if bool(g.groove[i]) or bool(g.groove[j]):
-            continue
-        hl = _thickness(bore, g.arc_left[i : i + 1], g.faces[i : i + 1], y, z)[0]
-        hr = _thickness(bore, g.arc_right[i : i + 1], g.faces[i : i + 1], y, z)[0]
-        il3, ir3 = 1.0 / hl**3, 1.0 / hr**3
-        k = 2.0 / (il3 + ir3)
-        hs = (il3 * hl + ir3 * hr) / (il3 + ir3)
-        # which side is thinner is the bore's (the journal moves both sides alike); where
-        # h0 only kinks (lobe joints) the film may end anywhere near the face
-        jump = _jump(bore, g, i)
-        if jump == 0.0:
-            continue
-        # not where the film is on the thick side upstream of a converging step (the thin
-        # side cavitating right after the step's pressure peak is the cell's, not the film's)
-        left_on = 1.0 if jump > 0.0 else ca.if_else(speed > 0.0, 0.0, 1.0)
-        right_on = 1.0 if jump < 0.0 else ca.if_else(speed > 0.0, 1.0, 0.0)
-        # cell i film, the face on its right (src_i = 6 Omega (hs_i - hs_{i-1}) dtheta)
-        ahead[i] = (left_on * (2.0 * hl**3 - k), left_on * 6.0 * speed * (hl - hs) * g.dtheta,
-                    j)
-        # cell i + 1 film, the face on its left
-        behind[j] = (right_on * (2.0 * hr**3 - k),
-                     -right_on * 6.0 * speed * (hr - hs) * g.dtheta, i)
-    return ahead, behind
-
-
 def _force_from_nodes(P, weights, g: FilmGrid, scale: float, faces=None):
     """``-R int int p n dtheta dx`` from the nodal pressures (SX, n_theta x axial nodes), the
     edge faces' pressures (``faces``: ``{i: (alpha, beta)}`` of :func:`_face_pressures`)
@@ -428,69 +388,6 @@ def _force_from_nodes(P, weights, g: FilmGrid, scale: float, faces=None):
             lengths.append(g.dtheta)
     W = _positive_part_weights(ca.vertcat(*rows), lengths)
     total = ca.mtimes(W, ca.DM(weights))
-    normals = ca.DM(np.vstack([np.cos(angles), np.sin(angles)]))
-    return -scale * ca.mtimes(normals, total)
-
-
-def _swift_stieber_force(P, film, weights, g: FilmGrid, scale: float, faces=None):
-    """``-R int int p n dtheta dx`` of a Swift-Stieber film from its nodal pressures ``P``
-    (n_theta x axial nodes, ``P = 0`` on the cavitated nodes) and its active set ``film``
-    (1 on the film nodes, 0 on the cavitated ones, same shape), the edge faces' pressures
-    (``faces`` of :func:`_face_pressures`) inserted as nodes.
-
-    The trapezoid rule on the nodes, but for the segment from a film node ``k`` to a
-    cavitated neighbour: there the film ends within the segment with ``p ~ c s^2`` (``s``
-    the distance to its end; the Swift-Stieber conditions ``p = dp/dn = 0`` hold at rupture
-    and at reformation alike), so ``sqrt(p)`` is linear, its extrapolation from node ``k``
-    and its other neighbour puts the end at ``d`` from node ``k`` (at most the segment) and
-    the segment's share is the tail's exact integral ``p_k d / 3``, not the trapezoid's
-    ``p_k L / 2``.  The trapezoid cuts the tail wherever the end falls among the nodes, an
-    error that is second order but irregular (observed orders 0.6-3.9 on the cylindrical
-    bore); with the tail the error at 48-96 cells is 0.4-0.6 of the trapezoid's in three of
-    the four cases measured (1.1-1.3 times in the fourth), still irregular (module notes).
-
-    A step face is a node of the film throughout, ``p = 0`` on it where one side cavitates
-    (the film ends on the step, with a finite slope: no tail); a groove edge has the
-    groove's pressure."""
-    faces = faces or {}
-    n = g.n_theta
-    angles, lengths, rows, flags = [], [], [], []
-    for i in range(n):
-        angles.append(float(g.centres[i]))
-        rows.append(ca.fmax(P[i, :], 0.0))
-        flags.append(film[i, :])
-        if i in faces:
-            alpha, beta = faces[i]
-            a, b = P[i, :], P[(i + 1) % n, :]
-            both = film[i, :] * film[(i + 1) % n, :]
-            if alpha is None:  # a groove edge: the groove's pressure
-                rows.append(beta * ca.DM.ones(1, P.shape[1]))
-                flags.append(ca.DM.ones(1, P.shape[1]))
-            else:  # a step: with one side cavitated the film ends on it, p = 0 there
-                rows.append(both * ca.fmax(a + alpha * (b - a) + beta, 0.0))
-                flags.append(ca.DM.ones(1, P.shape[1]))
-            angles.append(float(g.faces[i]))
-            lengths += [0.5 * g.dtheta, 0.5 * g.dtheta]
-        else:
-            lengths.append(g.dtheta)
-    Q, fl = ca.vertcat(*rows), ca.vertcat(*flags)
-    N = Q.shape[0]
-
-    def nxt(v):  # node k + 1 in row k (periodic)
-        return ca.vertcat(v[1:, :], v[0, :])
-
-    def prv(v):  # node k - 1 in row k
-        return ca.vertcat(v[N - 1, :], v[: N - 1, :])
-
-    Lk = ca.repmat(ca.DM(lengths), 1, Q.shape[1])  # segment k -> k + 1
-    Lp = prv(Lk)  # segment k - 1 -> k
-    s = ca.sqrt(ca.fmax(Q, 1e-300))
-    # the film's end ahead of node k (towards k + 1) and behind it (towards k - 1)
-    d_ahead = s / ca.fmax((prv(s) - s) / Lp, s / Lk)
-    d_behind = s / ca.fmax((nxt(s) - s) / Lk, s / Lp)
-    w = (0.5 * (Lk + Lp) + fl * (1.0 - nxt(fl)) * (d_ahead / 3.0 - 0.5 * Lk)
-         + fl * (1.0 - prv(fl)) * (d_behind / 3.0 - 0.5 * Lp))
-    total = ca.mtimes(w * Q, ca.DM(weights))
     normals = ca.DM(np.vstack([np.cos(angles), np.sin(angles)]))
     return -scale * ca.mtimes(normals, total)
 
@@ -541,8 +438,17 @@ def guembel_force_sx(bore: Bore, grid: FilmGrid, radius: float, length: float,
     return _force_from_nodes(P, weights, grid, scale, faces)
 
 
+def step_faces(bore: Bore, g: FilmGrid) -> list[int]:
+    """The faces ``i + 1/2`` on a step of h0 (a jump of the clearance, not a groove edge and
+    not a lobe joint where only its slope jumps): where the Swift-Stieber film may end on
+    the face itself, whose pressure is then an unknown of the complementarity problem."""
+    n = g.n_theta
+    return [i for i in _edge_faces(bore, g)
+            if not (g.groove[i] or g.groove[(i + 1) % n]) and _jump(bore, g, i) != 0.0]
+
+
 def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, ydot, zdot,
-              speed, supply: float = 0.0):
+              speed, supply: float = 0.0, faces: bool = False):
     """The discrete film's linear system ``A P = f`` on the half length, as SX expressions.
 
     The finite-volume scheme of the module notes, before any cavitation: a Swift-Stieber
@@ -564,57 +470,88 @@ def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, yd
         The grooves' pressure P_s (dimensionless, as P): their rows read ``P = P_s`` and the
         land rows next to them carry its coupling on the right-hand side, so A stays
         symmetric.
+    faces : bool
+        Keep the pressure on every step face (:func:`step_faces`) as an unknown of its own
+        instead of eliminating it: the cells on either side reach it through their half
+        cells (conductance ``2 H^3``, Couette thickness of their side) and its row is the
+        flux balance of the face, ``2 H_L^3 (P_f - P_L) + 2 H_R^3 (P_f - P_R) =
+        6 Omega (H_L - H_R) dtheta``.  Wherever ``P_f`` is free the same scheme (eliminating
+        it gives the Rayleigh-step flux of the module notes); in the complementarity
+        problem ``P_f >= 0`` lets the film end on the step, continuously.
 
     Returns
     -------
     A : casadi.SX
-        ``(n, n)`` sparse, ``n = n_theta * n_axial / 2``: the M-matrix of the negated
-        discrete operator, symmetric positive definite (the mid-plane row is halved).  The
-        unknown ``P[i, j]`` (theta cell ``i``, axial node ``j = 1..n_axial/2`` from the end)
-        has index ``i * n_axial / 2 + j - 1``.
+        ``(n, n)`` sparse, ``n = (n_theta + n_faces) * n_axial / 2``: the M-matrix of the
+        negated discrete operator, symmetric positive definite (the mid-plane row is
+        halved).  The unknown ``P[i, j]`` (theta cell ``i``, axial node ``j = 1..n_axial/2``
+        from the end) has index ``i * n_axial / 2 + j - 1``; with ``faces`` the pressure on
+        the ``q``-th step face follows them, at ``(n_theta + q) * n_axial / 2 + j - 1``.
     f : casadi.SX
         ``(n, 1)`` right-hand side (wedge and squeeze sources); ``P`` is dimensionless,
         ``p = (eta R^2 / delta^2) P``.
     """
-    k, h3, src = _coefficients(bore, grid, y, z, ydot, zdot, speed)
+    k, hs, Hc = face_fields(bore, grid, y, z)
+    h3 = [h**3 for h in Hc]
     n, m = grid.n_theta, grid.n_axial // 2
+    delta = bore.reference_clearance
     gr = [bool(v) for v in grid.groove]
+    at_face = {i: q for q, i in enumerate(step_faces(bore, grid))} if faces else {}
+    HL = _thickness(bore, grid.arc_left, grid.faces, y, z)
+    HR = _thickness(bore, grid.arc_right, grid.faces, y, z)
     rho = radius**2 * grid.dtheta**2 / (length / grid.n_axial) ** 2
     rows, cols, vals, f = [], [], [], []
+
+    def entry(r, c, v):
+        rows.append(r)
+        cols.append(c)
+        vals.append(v)
+
     for i in range(n):
+        left, right = (i - 1) % n, i  # the faces i - 1/2 and i + 1/2
+        ht = -(ydot * math.cos(grid.centres[i]) + zdot * math.sin(grid.centres[i])) / delta
         for j in range(1, m + 1):
             r = i * m + j - 1
             if gr[i]:  # a groove node: P = P_s
-                rows.append(r)
-                cols.append(r)
-                vals.append(1.0)
+                entry(r, r, 1.0)
                 f.append(supply)
                 continue
             ax = rho * h3[i]
             # the mid-plane node (j = m) mirrors j = m - 1 and couples twice to it; its
             # equation is halved, which keeps A symmetric (positive definite)
             half = 0.5 if j == m else 1.0
-            rows.append(r)
-            cols.append(r)
-            vals.append(half * (k[i - 1] + k[i] + 2.0 * ax))
-            fr = -half * src[i]
-            for nb, kk in (((i - 1) % n, k[i - 1]), ((i + 1) % n, k[i])):
-                if gr[nb]:  # the groove's known pressure goes to the right-hand side
+            diag = 2.0 * ax
+            fr = -half * 12.0 * ht * grid.dtheta**2
+            # each face: its conductance, Couette thickness and the node across it
+            for face, nb, sign in ((right, (i + 1) % n, 1.0), (left, left, -1.0)):
+                if face in at_face:  # the step face's own pressure, half a cell away
+                    h = HL[face] if sign > 0 else HR[face]
+                    kk, hstar, col = 2.0 * h**3, h, (n + at_face[face]) * m + j - 1
+                else:
+                    kk, hstar, col = k[face], hs[face], nb * m + j - 1
+                fr = fr - half * sign * 6.0 * speed * hstar * grid.dtheta
+                diag = diag + kk
+                if face not in at_face and gr[nb]:  # the groove's known pressure: to f
                     fr = fr + half * kk * supply
                 else:
-                    rows.append(r)
-                    cols.append(nb * m + j - 1)
-                    vals.append(-half * kk)
+                    entry(r, col, -half * kk)
+            entry(r, r, half * diag)
             if j > 1:
-                rows.append(r)
-                cols.append(r - 1)
-                vals.append(-ax)
+                entry(r, r - 1, -ax)
             if j < m:
-                rows.append(r)
-                cols.append(r + 1)
-                vals.append(-ax)
+                entry(r, r + 1, -ax)
             f.append(fr)
-    sp = ca.Sparsity.triplet(n * m, n * m, rows, cols)
+    for i, q in at_face.items():
+        a, b = 2.0 * HL[i] ** 3, 2.0 * HR[i] ** 3
+        for j in range(1, m + 1):
+            half = 0.5 if j == m else 1.0  # as the cells' mid-plane rows, for symmetry
+            r = (n + q) * m + j - 1
+            entry(r, r, half * (a + b))
+            entry(r, i * m + j - 1, -half * a)
+            entry(r, ((i + 1) % n) * m + j - 1, -half * b)
+            f.append(half * 6.0 * speed * (HL[i] - HR[i]) * grid.dtheta)
+    size = (n + len(at_face)) * m
+    sp = ca.Sparsity.triplet(size, size, rows, cols)
     # triplet() sorts the entries: map the values through the same order
     order = np.lexsort((np.array(rows), np.array(cols)))
     A = ca.SX(sp, ca.vertcat(*[vals[q] for q in order]))
@@ -641,63 +578,30 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     groove nodes of an axial-groove bore (``P = supply``, dimensionless) are film nodes
     throughout.
 
-    With ``edges`` the force comes from :func:`_swift_stieber_force` (face nodes on the
-    steps and groove edges, the film's ends located within their cells) and the final solve
-    (``force`` and the pressure of ``state``) gives the steps whose one side cavitates the
-    film side's flux (:func:`_step_film_ends`); the iterations that find the active set
-    use the plain system (a system that changes with the set need not settle).
+    With ``edges`` the pressure on every step face is a node of the problem
+    (:func:`system_sx` with ``faces``), so that the film may end on a step, and the force is
+    the trapezoid rule on the cell centres and those faces (a groove edge at the groove's
+    pressure) around the bore.
     """
     names = ["y", "z", "ydot", "zdot", "speed"]
     sx = [ca.SX.sym(s) for s in names]
     A_sx, f_sx = system_sx(bore, grid, radius, length, sx[0], sx[1], sx[2], sx[3], sx[4],
-                           supply)
+                           supply, faces=edges)
     system = ca.Function("film_system", sx, [A_sx, f_sx], names, ["A", "f"])
     mx = [ca.MX.sym(s) for s in names]
     A0, f0 = system(*mx)
     d = ca.diag(A0)
     ones = ca.DM.ones(f0.shape[0])
-    m_half = grid.n_axial // 2
-    if edges:
-        # the steps' one-sided fluxes where one side cavitates (_step_film_ends): the rows'
-        # diagonal and source on the mask; the partner of each row is its node across the step
-        ahead, behind = _step_film_ends(bore, grid, sx[0], sx[1], sx[4])
-        dd, df, partner = [], [], []
-        for side in (ahead, behind):
-            vd, vf, pp = [], [], []
-            for i in range(grid.n_theta):
-                for j in range(1, m_half + 1):
-                    half = 0.5 if j == m_half else 1.0
-                    r = i * m_half + j - 1
-                    if i in side:
-                        a, b, o = side[i]
-                        vd.append(half * a)
-                        vf.append(-half * b)
-                        pp.append(o * m_half + j - 1)
-                    else:
-                        vd.append(ca.SX(0.0))
-                        vf.append(ca.SX(0.0))
-                        pp.append(r)
-            dd.append(ca.vertcat(*vd))
-            df.append(ca.vertcat(*vf))
-            partner.append(pp)
-        ends = ca.Function("film_step_ends", sx, [*dd, *df])
-        da, db, fa, fb = ends(*mx)
+    n, m = grid.n_theta, grid.n_axial // 2
+    on_faces = step_faces(bore, grid) if edges else []
 
-    def system_on(mask):
-        # the final solve's system on the active set: the steps' rows with the far side
-        # cavitated take the film side's flux (the iterations that find the set do without)
-        if not edges:
-            return A0, f0
-        ia = mask * (1.0 - mask[partner[0]])
-        ib = mask * (1.0 - mask[partner[1]])
-        return A0 + ca.diag(ia * da + ib * db), f0 + ia * fa + ib * fb
-
-    def masked_solve(mask, A=A0, f=f0):
+    def masked_solve(mask):
         # film equations on the film nodes, P = 0 on the cavitated ones; symmetric
         D = ca.diag(mask)
-        return ca.solve(ca.mtimes(D, ca.mtimes(A, D)) + ca.diag(ones - mask), mask * f, "ldl")
+        return ca.solve(ca.mtimes(D, ca.mtimes(A0, D)) + ca.diag(ones - mask), mask * f0, "ldl")
 
-    groove = ca.DM(np.repeat(grid.groove.astype(float), m_half))
+    groove = ca.DM(np.concatenate([np.repeat(grid.groove.astype(float), m),
+                                   np.zeros(len(on_faces) * m)]))
 
     def next_mask(P):
         return ca.fmax(ca.if_else(P - (ca.mtimes(A0, P) - f0) / d > 0, 1.0, 0.0), groove)
@@ -709,28 +613,16 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
         P = masked_solve(mask)
     active = ca.Function("finite_film_active_set", mx, [ca.stop_diff(mask, 1)], names,
                          ["mask"], {"never_inline": True})
-    n, m = grid.n_theta, grid.n_axial // 2
     msym = ca.MX.sym("mask", f0.shape[0])
-    Pf = masked_solve(msym, *system_on(msym))
-    Pm = ca.reshape(Pf, m, n)  # column i holds P[i, 1..m]
+    Pf = masked_solve(msym)
     _, _, weights = _axial(grid.n_axial, length, radius, grid.dtheta)
     scale = radius * viscosity * radius**2 / bore.reference_clearance**2
     if edges:
-        # the quadrature in SX (scalar operations; an MX graph of them costs twice the time)
-        ps, ms = ca.SX.sym("P", f0.shape[0]), ca.SX.sym("mask", f0.shape[0])
-        # the face nodes on the steps and groove edges (not on the joints where h0 only
-        # kinks: there p is smooth and the film may end anywhere among the nodes)
-        faces = {i: v for i, v in _face_pressures(bore, grid, sx[0], sx[1], sx[4],
-                                                  supply).items()
-                 if v[0] is None or _jump(bore, grid, i) != 0.0}
-        Fq = _swift_stieber_force(ca.reshape(ps, m, n).T, ca.reshape(ms, m, n).T, weights,
-                                  grid, scale, faces)
-        quad = ca.Function("film_quadrature", [ps, ms, sx[0], sx[1], sx[4]], [Fq])
-        F = quad(Pf, msym, mx[0], mx[1], mx[4])
+        F = _trapezoid_force(Pf, bore, grid, on_faces, weights, scale, supply)
     else:
         # P >= 0 on a settled active set: the periodic trapezoid rule around, Simpson along x
         wmat = ca.DM(np.outer(weights, np.ones(n)))
-        pos = ca.fmax(Pm, 0.0) * wmat
+        pos = ca.fmax(ca.reshape(Pf, m, n), 0.0) * wmat  # column i holds P[i, 1..m]
         cos_c, sin_c = ca.DM(np.cos(grid.centres)), ca.DM(np.sin(grid.centres))
         F = -scale * grid.dtheta * ca.vertcat(ca.sum1(ca.mtimes(pos, cos_c)),
                                               ca.sum1(ca.mtimes(pos, sin_c)))
@@ -740,8 +632,36 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     changes = ca.sum1(ca.fabs(next_mask(P) - mask))
     fs = ca.fmax(ca.mmax(ca.fabs(f0)), 1e-300)  # no source at all (the centre): no violation
     viol = ca.fmax(ca.mmax(ca.fmax(-P, 0.0)), ca.mmax(ca.fmax(-lam * (1.0 - mask), 0.0))) / fs
-    Ps = masked_solve(mask, *system_on(mask)) if edges else P  # the one the force uses
     state = ca.Function("finite_film_state", mx,
-                        [ca.reshape(Ps, m, n).T, changes, viol], names,
+                        [ca.reshape(P[: n * m], m, n).T, changes, viol], names,
                         ["P", "changes", "violation"])
     return active, force, state
+
+
+def _trapezoid_force(P, bore: Bore, g: FilmGrid, on_faces: list[int], weights, scale: float,
+                     supply: float):
+    """``-R int int p n dtheta dx`` of a Swift-Stieber film, MX: the trapezoid rule around
+    the bore on the cell centres, the step faces (``on_faces``, their pressures the
+    unknowns that follow the cells' in ``P``) and the groove edges (at the groove's
+    pressure), Simpson's rule along x.  ``P >= 0`` on a settled active set."""
+    n, m = g.n_theta, g.n_axial // 2
+    cells = ca.reshape(P[: n * m], m, n)  # column i holds P[i, 1..m]
+    at_face = {i: q for q, i in enumerate(on_faces)}
+    grooves = {i for i in _edge_faces(bore, g) if bool(g.groove[i]) != bool(g.groove[(i + 1) % n])}
+    columns, angles, lengths = [], [], []
+    for i in range(n):
+        columns.append(cells[:, i])
+        angles.append(float(g.centres[i]))
+        if i in at_face or i in grooves:
+            q = at_face.get(i)
+            columns.append(ca.MX(ca.DM.ones(m) * supply) if q is None
+                           else P[(n + q) * m : (n + q + 1) * m])
+            angles.append(float(g.faces[i]))
+            lengths += [0.5 * g.dtheta, 0.5 * g.dtheta]
+        else:
+            lengths.append(g.dtheta)
+    L = np.asarray(lengths)
+    w = 0.5 * (L + np.roll(L, 1))  # node k's share of its two segments
+    normals = np.vstack([np.cos(angles), np.sin(angles)]) * w
+    along = ca.mtimes(ca.DM(weights).T, ca.fmax(ca.horzcat(*columns), 0.0))  # (1, nodes)
+    return -scale * ca.mtimes(ca.DM(normals), along.T)

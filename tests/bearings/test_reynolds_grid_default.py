@@ -1,14 +1,14 @@
-"""The Swift-Stieber ("reynolds") film's grid (issue 25, item 5): where its error comes from and
-the edge film that removes what can be removed.
+"""The Swift-Stieber ("reynolds") film's grid (issue 25, item 5): where its error comes from, and
+the step faces that remove what can be removed.
 
 Measured (L/D 0.5, :mod:`rotorcas.bearings.reynolds` module notes): along x the error is of
-regular order 2, so the edge film extrapolates along x (72 x 8 with 72 x 4); at a step whose
-one side cavitates the two-sided face flux was first order, and the film side's flux
-(``quadrature="edges"``) makes it second; around the bore the error of the discrete obstacle
-problem is second order but irregular (the film's ends fall anywhere among the cells), so it
-is not extrapolated, and the edge film is 2-5 times closer than the plain 48 x 8 without
-meeting the issue's 0.2 % everywhere.  The plain 48 x 8 stays the default: the edge film's
-sqrt(p) end location stalls Newmark's Newton loop (FiniteBearing's ``grid`` notes).
+regular order 2 (the option ``extrapolation="richardson"`` extrapolates along x); at a step
+whose one side cavitates the cells-only scheme is first order, and the step faces' own
+pressures (``quadrature="edges"``, the default film since issue 25) make it second and the
+force continuous where the film's end moves onto or off a step (the former one-sided flux,
+switched by the far cell's state, jumped there by up to 3.5 % of the load); around the bore
+the error of the discrete obstacle problem is second order but irregular (the film's ends fall
+anywhere among the cells), so it is not extrapolated, and the issue's 0.2 % is not met.
 """
 
 from __future__ import annotations
@@ -16,9 +16,13 @@ from __future__ import annotations
 import itertools
 import math
 
+import casadi as ca
 import numpy as np
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
 
 import rotorcas as rc
+from rotorcas.bearings.reynolds import step_faces, system_sx
 
 R, DELTA, ETA, SPEED = 0.01, 30e-6, 0.03, 500.0
 EDGES = {"quadrature": "edges"}
@@ -45,19 +49,71 @@ def load_attitude(F, ref):
     return load, att
 
 
-def test_the_steps_one_sided_flux_makes_the_pocket_second_order():
+def test_the_step_faces_make_the_pocket_second_order():
     """The journal towards the pocket at eps 0.3: the film ruptures on the pocket's
     upstream step.  Around the bore only (4 intervals along x on every grid, whose error in x
-    is then common and cancels in the differences): the two-sided face flux converges at
-    first order or slower (observed 0.4-0.9 from 48 to 768 cells, tending to 1), the film
-    side's at the scheme's 2 (observed 1.9 here, 1.6-2.2 from 24 to 384 cells: the end's
-    irregular share is why the band is not tighter)."""
+    is then common and cancels in the differences): the cells-only scheme converges at first
+    order or slower (observed 0.1-0.7 from 24 to 384 cells, tending to 1), the one with the
+    step faces' pressures as unknowns at the scheme's 2 plus the share of the film's other,
+    irregular, end (observed 2.02, 2.42 and 2.37 from 24 to 384 cells; 1.6-2.0 on the
+    offset-halves bore and at eps 0.9)."""
     state = at(0.3, 90.0)
     grids = [(48, 4), (96, 4), (192, 4)]
     plain = orders([bearing("pocket", g).force(*state) for g in grids])
     edges = orders([bearing("pocket", g, **EDGES).force(*state) for g in grids])
     assert plain[0] < 1.2
-    assert 1.6 < edges[0] < 2.4
+    assert 1.6 < edges[0] < 2.6
+
+
+def test_a_step_face_is_the_cells_scheme_wherever_its_pressure_is_free():
+    """The step faces' pressures as unknowns (``system_sx(faces=True)``) and eliminated (the
+    Rayleigh-step flux of the cells-only scheme) are one scheme: with the film on every node
+    (the full film, no complementarity) the cells' pressures agree to round-off (the systems'
+    condition ~1e4), on the pocket and offset-halves bores, at eps 0.3 and 0.9."""
+    sx = [ca.SX.sym(s) for s in ("y", "z", "ydot", "zdot", "speed")]
+    for kind in ("pocket", "offset-halves"):
+        brg = bearing(kind, (48, 8))
+        g, m = brg.film_grid, 4
+        pair = [ca.Function("s", sx, list(system_sx(brg.bore, g, R, brg.length, *sx,
+                                                    faces=faces))) for faces in (False, True)]
+        assert len(step_faces(brg.bore, g)) == 2
+        for eps in (0.3, 0.9):
+            x = at(eps, 60.0)
+            (A0, f0), (A1, f1) = ([v.full() if v.is_dense() else v.sparse() for v in s(*x)]
+                                  for s in pair)
+            P0 = spla.spsolve(sps.csc_matrix(A0), f0.ravel())
+            P1 = spla.spsolve(sps.csc_matrix(A1), f1.ravel())
+            assert A1.shape[0] == A0.shape[0] + 2 * m
+            assert abs(sps.csc_matrix(A1) - sps.csc_matrix(A1).T).max() == 0.0
+            np.testing.assert_allclose(P1[: g.n_theta * m], P0, rtol=0, atol=1e-11 * abs(P0).max())
+
+
+def test_the_force_is_continuous_where_a_film_end_meets_a_step():
+    """Along the journal's directions at eps 0.9 on the offset-halves bore, where film ends
+    move onto and off the steps: each of the largest increments of the force between
+    neighbouring directions 1 deg apart, bisected ten times, shrinks with the interval (to
+    1/1024 of it for a Lipschitz force; asserted below 1/200).  The former one-sided step
+    flux, switched on the far cell's state, kept 70 % of it: a jump of 3.5 % of the load."""
+    brg = bearing("offset-halves", (48, 8), **EDGES)
+    f = brg.jacobian_function
+
+    def force(deg):
+        return f(*at(0.9, deg))[0].full().ravel()
+
+    degs = np.arange(-90.0, 91.0, 1.0)
+    F = np.array([force(d) for d in degs])
+    scale = np.linalg.norm(F, axis=1).mean()
+    steps = np.linalg.norm(np.diff(F, axis=0), axis=1)
+    for k in np.argsort(steps)[-3:]:
+        a, b, fa, fb = degs[k], degs[k + 1], F[k], F[k + 1]
+        for _ in range(10):
+            mid = 0.5 * (a + b)
+            fm = force(mid)
+            if np.linalg.norm(fm - fa) > np.linalg.norm(fb - fm):
+                b, fb = mid, fm
+            else:
+                a, fa = mid, fm
+        assert np.linalg.norm(fb - fa) < steps[k] / 200.0, (degs[k], steps[k] / scale)
 
 
 def test_the_axial_error_is_regular_second_order():
@@ -70,29 +126,30 @@ def test_the_axial_error_is_regular_second_order():
     assert 1.7 < orders(forces)[0] < 2.3
 
 
-def test_the_edge_film_against_the_extrapolated_fine_film():
-    """The edge film (72 x 8 with 72 x 4, edges) against the same film on 216 x 24 (with
-    216 x 12), cylindrical bore at eps 0.9 and the pocket at eps 0.3 with the journal towards
-    it (where the plain film errs most).  Error model, around the bore second order (its
-    coefficient irregular): the reference's own error is a third of the difference ``d``
-    from the film on 108 x 12 and the edge film's about ``3 d`` ((108/72)^2 = 2.25 times 108's,
-    4/3 d); asserted within twice that, with the reference's third.  Next to the pocket at
-    least twice as close as the plain default 48 x 8, whose step error is first order
-    (measured 19 times).  On the cylindrical bore at eps 0.9 the plain film is closer here
-    (0.04 % against 0.25 %): its errors around the bore and along x cancel at this state, as
-    an irregular error may (over the directions -90..90 deg the edge film's worst, 0.25 %,
-    is below the plain film's 0.34 %, benchmarks/bench_finite.py)."""
+def test_the_default_and_the_edge_film_against_the_extrapolated_fine_film():
+    """The default film (48 x 8 with the step faces) and the edge film option (72 x 8 with
+    72 x 4 along x) against the same film on 216 x 24 (with 216 x 12), on the cylindrical
+    bore at eps 0.9 and the pocket at eps 0.3 with the journal towards it (where the
+    cells-only film errs most).  Error model, around the bore second order (its coefficient
+    irregular): the reference's own error is a third of the difference ``d`` from the film
+    on 108 x 12 and a film on n cells around errs by about ``(108 / n)^2 4/3 d`` (3 d at 72,
+    6.75 d at 48); asserted within twice that, with the reference's third.  Next to the
+    pocket the default is at least twice as close as the cells-only 48 x 8, whose step error
+    is first order (measured 3.7 times), the edge film four times (measured 15)."""
     ss = dict(extrapolation="richardson", lcp_iterations=40, **EDGES)
     for kind, state in (("cylindrical", at(0.9, -50.0)), ("pocket", at(0.3, 90.0))):
         ref = bearing(kind, (216, 24), **ss).force(*state)
         check = bearing(kind, (108, 12), **ss).force(*state)
         d = np.linalg.norm(check - ref) / np.linalg.norm(ref)
+        default = bearing(kind)
+        assert (default.grid, default.extrapolation, default.quadrature) == ((48, 8), "none",
+                                                                             "edges")
         edge = bearing(kind, (72, 8), extrapolation="richardson", **EDGES)
-        load, _ = load_attitude(edge.force(*state), ref)
-        plain = bearing(kind)
-        assert (plain.grid, plain.extrapolation, plain.quadrature) == ((48, 8), "none",
-                                                                       "centres")
-        old, _ = load_attitude(plain.force(*state), ref)
-        assert load < 2.0 * (3.0 + 1.0 / 3.0) * d
+        errors = {48: load_attitude(default.force(*state), ref)[0],
+                  72: load_attitude(edge.force(*state), ref)[0]}
+        cells_only, _ = load_attitude(bearing(kind, (48, 8)).force(*state), ref)
+        for n, err in errors.items():
+            assert err < 2.0 * ((108 / n) ** 2 * 4.0 / 3.0 + 1.0 / 3.0) * d
         if kind == "pocket":
-            assert load < 0.5 * old
+            assert errors[48] < 0.5 * cells_only
+            assert errors[72] < 0.25 * cells_only
