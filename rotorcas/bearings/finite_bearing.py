@@ -117,8 +117,9 @@ class FiniteBearing(JournalBearing):
         Default for "gumbel": (120, 12) extrapolated with (60, 6) and the edge quadrature
         (``extrapolation`` and ``quadrature`` default to "richardson" and "edges" without a
         grid, to "none" and "centres" with one); for "reynolds" (48, 8) with the edge
-        quadrature, not extrapolated; for "elrod-adams" the plain (48, 8); for an axial-groove bore n_theta moves up to the next value that fits its
-        grooves, and its half for an extrapolated "gumbel" film ((144, 12) and (54, 8) for
+        quadrature, not extrapolated; for "elrod-adams" the plain (48, 8); for an
+        axial-groove bore n_theta moves up to the next value that fits its grooves, and its
+        half for an extrapolated "gumbel" film ((144, 12) and (54, 8) for
         the default grooves).  The scheme is second order (observed 2.0 on smooth bores;
         near steps and grooves with ``quadrature="edges"``).  Errors against the converged
         film (L/D 0.25, 0.5 and 1, journal directions -90 to 90 deg by 15, the worst): the

@@ -25,8 +25,8 @@ from .spectrum import harmonic_change, period_multiple
 from .stepping import Progress, run_chunks
 from .system import DynamicSystem, dynamic_system, refuse_memory
 
-__all__ = ["LINEAR_START_FRACTION", "METHODS", "integrate", "refuse_non_finite", "simulate",
-           "station_signals"]
+__all__ = ["LINEAR_START_FRACTION", "METHODS", "integrate", "refuse_non_finite",
+           "refuse_outside_bores", "simulate", "station_signals"]
 
 _log = logging.getLogger(__name__)
 
@@ -118,6 +118,59 @@ def refuse_non_finite(X: np.ndarray, t: np.ndarray, method: str, system: Dynamic
         f"{method} produced a non-finite state at t={t[k]:.6g} s{where} (a journal reaching "
         "its bore makes the film force singular); reduce the unbalance or dt",
         solver=method, status="non-finite state")
+
+
+def refuse_outside_bores(q: np.ndarray, t: np.ndarray, method: str, system: DynamicSystem
+                         ) -> None:
+    """Refuse a film-model transient that carried a journal out of its clearance circle.
+
+    The film models are defined inside it (eccentricity ratio < 1; the bore's wall for the
+    cylindrical bore), but a lobed or pocket bore's film functions still evaluate past it,
+    so cvodes, idas and rk4 can step on there with a finite force that the model does not
+    stand behind; Newmark never accepts such a state
+    (:class:`~rotorcas.dynamics.newmark.NewtonTest`) and the periodic orbits stop there.
+    The Taylor models know no bore and pass.
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        ``(n_t, system.n)`` displacements of the transient.
+    t : numpy.ndarray
+        ``(n_t,)`` times, s.
+    method : str
+        The integrator's name, for the message and the error's ``solver``.
+    system : DynamicSystem
+        The system integrated.
+
+    Raises
+    ------
+    ConvergenceError
+        Some journal's eccentricity ratio (static position included) reached 1: the message
+        names the first such time, the bearing and the eccentricity, and the largest of the
+        run; ``solver=method``, ``status="outside the bore"``.
+    """
+    if system.nonlinearity != "film" or system.journals is None:
+        return
+    ecc = system.eccentricity(q)
+    if ecc is None or not ecc.size:
+        return
+    out = np.any(ecc >= 1.0, axis=1)
+    if not np.any(out):
+        return
+    k = int(np.argmax(out))
+    j = int(np.argmax(ecc[k]))
+    top = np.unravel_index(int(np.argmax(ecc)), ecc.shape)
+    xs = system.journals[0]
+    raise ConvergenceError(
+        f"{method} carried the journal of the bearing at x={xs[j]:g} m out of its clearance "
+        f"circle at t={t[k]:.6g} s (eccentricity ratio {ecc[k, j]:.4g}; {ecc[top]:.4g} at the "
+        f"bearing at x={xs[top[1]]:g} m at t={t[top[0]]:.6g} s), where its film model is not "
+        "defined (the wall of a cylindrical bore; a lobed bore's films are evaluated there but "
+        "the model stops at the circle, as Newmark and the periodic orbits do), so the run "
+        "from that time has no meaning.  The unbalance drives the journal into its clearance "
+        "at this speed (rc.periodic_orbit reports 'no periodic orbit inside the bore'); reduce "
+        "the unbalance, or raise the film's capacity (clearance, length, viscosity)",
+        solver=method, status="outside the bore")
 
 
 def station_signals(system: DynamicSystem, q: np.ndarray, qd: np.ndarray
@@ -221,7 +274,9 @@ def simulate(
     ConvergenceError
         A Newmark step's Newton loop fails at the cap, or the state turns non-finite (the
         message names the bearing, the time and the eccentricity its journal had reached),
-        or cvodes/idas fail.
+        or cvodes/idas fail, or (film model) cvodes/idas/rk4 carry a journal out of its
+        clearance circle (``status="outside the bore"``: a lobed bore's film functions
+        evaluate there, but the model is defined inside it).
 
     Examples
     --------
@@ -287,10 +342,12 @@ def integrate(
                                      chunk, progress)
         refuse_non_finite(X, t, "rk4", system)
         q, qd = X[:, :n], X[:, n:]
+        refuse_outside_bores(q, t, "rk4", system)
     else:
         X, completed, stats = sundials(system, method, np.concatenate([q0, v0]), t, rtol, atol,
                                        chunk, progress, max_steps)
         q, qd = X[:, :n], X[:, n:]
+        refuse_outside_bores(q, t[: q.shape[0]], method, system)
     tt = t[: q.shape[0]]
     period, change, mismatch = _steady(tt, system, q, qd, revolutions, steady_tol)
     info["period_multiple"] = period

@@ -94,3 +94,45 @@ def test_a_taylor_model_outside_its_bore_says_to_use_the_film():
     assert "outside the bore" in str(err.value)
     sim = rc.simulate(rotor, speed=320.4, t_end=40 * T, dt=T / 100)
     assert np.all(np.isfinite(sim.q))
+
+
+def _lobed_rotor(me):
+    """A disk between a three-lobe short bearing and a spring: at 400 rad/s an unbalance of
+    1e-3 kg m drives the journal out of its clearance circle within two revolutions, where
+    the lobes' films still evaluate (each lobe's own eccentricity stays below 1)."""
+    r = rc.Rotor()
+    r.shaft(np.linspace(0, 0.4, 5), diameter=0.02)
+    r.disk(0.2, mass=10.0, Ip=0.02, Id=0.01)
+    r.bearing(0.0, rc.ShortBearing("three-lobe", length=0.01, diameter=0.02, clearance=50e-6,
+                                   viscosity=0.01))
+    r.spring(0.4, kyy=2e7, kzz=2e7, cyy=2000, czz=2000)
+    r.unbalance(0.2, me=me)
+    return r
+
+
+def test_cvodes_does_not_carry_a_film_past_the_clearance_circle():
+    """cvodes stepped on past the clearance circle with a finite lobed-bore force (to
+    eccentricity 1.17 here, 1.016 on the industrial train at 10 times its unbalance at
+    370 rad/s) and returned as if nothing were wrong.  Now it stops at the first output time
+    outside, which is the step where Newmark, which never accepts such a state, gives up;
+    and with a tenth of that unbalance both run and agree."""
+    w = 400.0
+    T = 2 * np.pi / w
+    run = dict(t_end=10 * T, dt=T / 64, nonlinearity="film", x0="equilibrium")
+    with pytest.raises(rc.ConvergenceError) as cv:
+        rc.simulate(_lobed_rotor(1e-3), w, method="cvodes", **run)
+    assert cv.value.status == "outside the bore"
+    msg = str(cv.value)
+    assert "bearing at x=0 m out of its clearance circle" in msg
+    t_cv = float(re.search(r"circle at t=([\d.e-]+) s", msg).group(1))
+    eps = float(re.search(r"eccentricity ratio ([\d.]+)", msg).group(1))
+    assert 1.0 <= eps < 1.1
+    with pytest.raises(rc.ConvergenceError) as nm:
+        rc.simulate(_lobed_rotor(1e-3), w, method="newmark", **run)
+    t_nm = float(re.search(r"converge at t=([\d.e-]+) s", str(nm.value)).group(1))
+    assert abs(t_cv - t_nm) < 0.5 * run["dt"]
+    inside = [rc.simulate(_lobed_rotor(1e-4), w, method=m, **run) for m in ("cvodes", "newmark")]
+    top = [s.system.eccentricity(s.q).max() for s in inside]
+    assert max(top) < 1.0
+    # Newmark's own error at T/64 (second order) against cvodes at rtol 1e-8: 3e-4 measured
+    assert abs(top[0] - top[1]) < 3e-3
