@@ -153,9 +153,17 @@ def sundials(
             res = F(**args)
         except RuntimeError as exc:
             flag = re.search(r'returned "([A-Z_]+)"', str(exc))
+            where = f"at t={t[done]:.6g} s {system.journal_report(state['x'][:n])}"
+            hint = "loosen rtol/atol, raise max_steps or check the model"
+            if system.nonlinearity == "film":
+                # past a wall the film force is singular or not a number: the integrator's
+                # step shrinks to nothing (CV_TOO_MUCH_WORK) or fails on the NaN
+                hint += ("; or a journal was driven to its wall, where the film force is "
+                         "singular (Newmark, method='newmark', names the bearing and the "
+                         "time; reduce the unbalance)")
             raise ConvergenceError(
                 f"{method} failed between t={t[done]:.6g} s and t={t[done + m]:.6g} s "
-                f"({exc}); loosen rtol/atol, raise max_steps or check the model",
+                f"({exc}); {where}; {hint}",
                 solver=method, status=flag.group(1) if flag else "failure",
             ) from None
         outputs_or_interrupt([res.get("xf")] + ([res.get("zf")] if method == "idas" else []))

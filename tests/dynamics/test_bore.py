@@ -136,3 +136,32 @@ def test_cvodes_does_not_carry_a_film_past_the_clearance_circle():
     assert max(top) < 1.0
     # Newmark's own error at T/64 (second order) against cvodes at rtol 1e-8: 3e-4 measured
     assert abs(top[0] - top[1]) < 3e-3
+
+
+def test_a_failed_cvodes_film_run_says_a_journal_may_have_reached_its_wall():
+    """The pocket bore's film is not a number past the land's circle: cvodes' steps shrink to
+    nothing (CV_TOO_MUCH_WORK) where Newmark stops with the journal at eccentricity 0.995.
+    The error names where the journals were at the failing chunk's start and points to the
+    wall and to Newmark."""
+    def pocket(me):
+        r = rc.Rotor()
+        r.shaft(np.linspace(0, 0.4, 5), diameter=0.02)
+        r.disk(0.2, mass=10.0, Ip=0.02, Id=0.01)
+        r.bearing(0.0, rc.ShortBearing("pocket", length=0.01, diameter=0.02, clearance=50e-6,
+                                       viscosity=0.01))
+        r.spring(0.4, kyy=2e7, kzz=2e7, cyy=2000, czz=2000)
+        r.unbalance(0.2, me=me)
+        return r
+
+    w = 400.0
+    T = 2 * np.pi / w
+    run = dict(t_end=10 * T, dt=T / 64, nonlinearity="film", x0="equilibrium")
+    with pytest.raises(rc.ConvergenceError) as cv:
+        rc.simulate(pocket(1e-3), w, method="cvodes", max_steps=20000, **run)
+    msg = str(cv.value)
+    assert "at t=0 s the journal of the bearing at x=0 m is at eccentricity" in msg
+    assert "driven to its wall" in msg and "method='newmark'" in msg
+    with pytest.raises(rc.ConvergenceError) as nm:
+        rc.simulate(pocket(1e-3), w, method="newmark", **run)
+    eps = float(re.search(r"is at eccentricity ([\d.]+)", str(nm.value)).group(1))
+    assert eps > 0.99
