@@ -96,14 +96,15 @@ def test_a_taylor_model_outside_its_bore_says_to_use_the_film():
     assert np.all(np.isfinite(sim.q))
 
 
-def _lobed_rotor(me):
-    """A disk between a three-lobe short bearing and a spring: at 400 rad/s an unbalance of
-    1e-3 kg m drives the journal out of its clearance circle within two revolutions, where
-    the lobes' films still evaluate (each lobe's own eccentricity stays below 1)."""
+def _short_rotor(kind, me):
+    """A disk between a short bearing of bore ``kind`` and a spring: at 400 rad/s an
+    unbalance of 1e-3 kg m drives the journal into its clearance circle within two
+    revolutions (a three-lobe bore's films still evaluate past it, each lobe's own
+    eccentricity staying below 1; a pocket bore's land film does not)."""
     r = rc.Rotor()
     r.shaft(np.linspace(0, 0.4, 5), diameter=0.02)
     r.disk(0.2, mass=10.0, Ip=0.02, Id=0.01)
-    r.bearing(0.0, rc.ShortBearing("three-lobe", length=0.01, diameter=0.02, clearance=50e-6,
+    r.bearing(0.0, rc.ShortBearing(kind, length=0.01, diameter=0.02, clearance=50e-6,
                                    viscosity=0.01))
     r.spring(0.4, kyy=2e7, kzz=2e7, cyy=2000, czz=2000)
     r.unbalance(0.2, me=me)
@@ -120,7 +121,7 @@ def test_cvodes_does_not_carry_a_film_past_the_clearance_circle():
     T = 2 * np.pi / w
     run = dict(t_end=10 * T, dt=T / 64, nonlinearity="film", x0="equilibrium")
     with pytest.raises(rc.ConvergenceError) as cv:
-        rc.simulate(_lobed_rotor(1e-3), w, method="cvodes", **run)
+        rc.simulate(_short_rotor("three-lobe", 1e-3), w, method="cvodes", **run)
     assert cv.value.status == "outside the bore"
     msg = str(cv.value)
     assert "bearing at x=0 m out of its clearance circle" in msg
@@ -128,10 +129,11 @@ def test_cvodes_does_not_carry_a_film_past_the_clearance_circle():
     eps = float(re.search(r"eccentricity ratio ([\d.]+)", msg).group(1))
     assert 1.0 <= eps < 1.1
     with pytest.raises(rc.ConvergenceError) as nm:
-        rc.simulate(_lobed_rotor(1e-3), w, method="newmark", **run)
+        rc.simulate(_short_rotor("three-lobe", 1e-3), w, method="newmark", **run)
     t_nm = float(re.search(r"converge at t=([\d.e-]+) s", str(nm.value)).group(1))
     assert abs(t_cv - t_nm) < 0.5 * run["dt"]
-    inside = [rc.simulate(_lobed_rotor(1e-4), w, method=m, **run) for m in ("cvodes", "newmark")]
+    inside = [rc.simulate(_short_rotor("three-lobe", 1e-4), w, method=m, **run)
+              for m in ("cvodes", "newmark")]
     top = [s.system.eccentricity(s.q).max() for s in inside]
     assert max(top) < 1.0
     # Newmark's own error at T/64 (second order) against cvodes at rtol 1e-8: 3e-4 measured
@@ -143,25 +145,15 @@ def test_a_failed_cvodes_film_run_says_a_journal_may_have_reached_its_wall():
     nothing (CV_TOO_MUCH_WORK) where Newmark stops with the journal at eccentricity 0.995.
     The error names where the journals were at the failing chunk's start and points to the
     wall and to Newmark."""
-    def pocket(me):
-        r = rc.Rotor()
-        r.shaft(np.linspace(0, 0.4, 5), diameter=0.02)
-        r.disk(0.2, mass=10.0, Ip=0.02, Id=0.01)
-        r.bearing(0.0, rc.ShortBearing("pocket", length=0.01, diameter=0.02, clearance=50e-6,
-                                       viscosity=0.01))
-        r.spring(0.4, kyy=2e7, kzz=2e7, cyy=2000, czz=2000)
-        r.unbalance(0.2, me=me)
-        return r
-
     w = 400.0
     T = 2 * np.pi / w
     run = dict(t_end=10 * T, dt=T / 64, nonlinearity="film", x0="equilibrium")
     with pytest.raises(rc.ConvergenceError) as cv:
-        rc.simulate(pocket(1e-3), w, method="cvodes", max_steps=20000, **run)
+        rc.simulate(_short_rotor("pocket", 1e-3), w, method="cvodes", max_steps=20000, **run)
     msg = str(cv.value)
     assert "at t=0 s the journal of the bearing at x=0 m is at eccentricity" in msg
     assert "driven to its wall" in msg and "method='newmark'" in msg
     with pytest.raises(rc.ConvergenceError) as nm:
-        rc.simulate(pocket(1e-3), w, method="newmark", **run)
+        rc.simulate(_short_rotor("pocket", 1e-3), w, method="newmark", **run)
     eps = float(re.search(r"is at eccentricity ([\d.]+)", str(nm.value)).group(1))
     assert eps > 0.99
