@@ -23,6 +23,7 @@ from .reynolds import (
     guembel_force_sx,
     guembel_pressure_sx,
     reynolds_functions,
+    step_faces,
 )
 from .thermal import FilmHeat, film_heat_finite
 
@@ -155,8 +156,10 @@ class FiniteBearing(JournalBearing):
         the cavitated film holds a fraction of liquid that the surfaces carry round, and
         the film reforms where that liquid fills the gap.  For a steady journal it is
         Swift-Stieber wherever the film reforms only at a supply at ambient pressure (to
-        round-off; ``tests/bearings/test_elrod_adams.py``); it differs where Swift-Stieber
-        creates liquid (a groove above ambient, a film that diverges past a groove).  The
+        round-off on the same grid and quadrature, ``quadrature="centres"``: the default
+        Swift-Stieber film's groove-edge nodes move its force by 0.002-0.07 %;
+        ``tests/bearings/test_elrod_adams.py``); it differs where Swift-Stieber creates
+        liquid (a groove above ambient, a film that diverges past a groove).  The
         liquid is a state of the film: the transient (``rc.simulate``, Newmark) carries it
         per cell with ``nonlinearity="film"``, where the periodic orbits, cvodes/rk4
         transients and whirl analyses refuse it; the static and linear analyses (and the
@@ -454,6 +457,26 @@ class FiniteBearing(JournalBearing):
         full[:, m + 1 : n_axial] = half[:, : m - 1][:, ::-1]
         return g.centres.copy(), x, scale * full
 
+    def step_face_pressure(self, y: float, z: float, ydot: float, zdot: float, speed: float
+                           ) -> tuple[np.ndarray, np.ndarray]:
+        """The Swift-Stieber film's pressure on the bore's step faces, where it is an unknown
+        of its own (``cavitation="reynolds"``, ``quadrature="edges"``): ``(faces, p)``, the
+        faces' indices ``i`` (face ``i + 1/2``, between cells ``i`` and ``i + 1``; angle
+        ``film_grid.faces[i]``) and p (Pa) of shape (faces, n_axial + 1) at the axial nodes
+        of :meth:`pressure`.  ``p = 0`` where the film ends on the step.  Empty for every
+        other film (none of them keeps a step face's pressure)."""
+        y, z = self._check_position(y, z)
+        g = self.film_grid
+        if self.cavitation != "reynolds" or self.quadrature != "edges":
+            return np.zeros(0, dtype=int), np.zeros((0, g.n_axial + 1))
+        faces = np.array(step_faces(self.bore, g), dtype=int)
+        half = self._reynolds[2](y, z, ydot, zdot, speed)[1].full()
+        m = g.n_axial // 2
+        full = np.zeros((faces.size, g.n_axial + 1))
+        full[:, 1 : m + 1] = half
+        full[:, m + 1 : g.n_axial] = half[:, : m - 1][:, ::-1]
+        return faces, self.viscosity * self.radius**2 / self.clearance**2 * full
+
     def _pressure_half(self, y, z, ydot, zdot, speed) -> np.ndarray:
         if self.cavitation == "elrod-adams":
             film = self.elrod_adams
@@ -477,7 +500,7 @@ class FiniteBearing(JournalBearing):
             return round(float(c_ea)), float(v_ea)
         changes, viol = 0, 0.0
         for _, _, state in self._reynolds_films:  # an extrapolated film: both of its grids
-            _, c, v = state(y, z, ydot, zdot, speed)
+            _, _, c, v = state(y, z, ydot, zdot, speed)
             changes, viol = changes + round(float(c)), max(viol, float(v))
         return changes, viol
 

@@ -98,7 +98,10 @@ issue 25, item 5):
   (eliminating ``P_f`` gives the Rayleigh-step flux), so nothing changes away from the steps'
   film ends.  It also keeps the force continuous: the first version (issue 25) switched a
   one-sided flux on by the far cell's state and jumped by up to 3.5 % of the load where the
-  film's end moved onto a step (offset-halves, eps 0.9), which stalled Newmark's Newton loop;
+  film's end moved onto a step (offset-halves, eps 0.9), which stalled Newmark's Newton loop.
+  A step that vanishes (``lobe_offset`` to 0.5, ``preload`` to 0) leaves the face
+  unknowns: the force moves by 0.07-0.2 % there, which matters only to a sweep in the
+  bore's parameters;
 - the same on the offset-lobe bore (steps of 0.87 of the clearance where films end and
   re-form), where the cells-only film's observed order was 1.1-1.4: the step faces bring its
   worst error over the journal's directions from 5.3 % to 2.4 % at 48 x 8;
@@ -124,7 +127,7 @@ from ..errors import ModelError
 from .geometry import TWO_PI, Bore
 
 __all__ = ["FilmGrid", "face_fields", "film_grid", "fits_grid", "guembel_force_sx",
-           "guembel_pressure_sx", "reynolds_functions", "system_sx"]
+           "guembel_pressure_sx", "reynolds_functions", "step_faces", "system_sx"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -228,7 +231,9 @@ def face_fields(bore: Bore, g: FilmGrid, y, z):
     """``(k, H*, H_c)``, SX lists: the face conductances and Couette thicknesses of the
     faces i + 1/2 (the exact flux of a Rayleigh step; next to a groove the land side's, the
     groove's pressure half a cell from the land cell's centre) and the cell-centre film
-    thicknesses.  The one reading of the face rules, for every cavitation model."""
+    thicknesses.  The one reading of the face rules for every cavitation model, but for
+    the step faces whose pressure :func:`system_sx` keeps as an unknown (``faces``), where
+    each side's half cell reads its own thickness."""
     HL = _thickness(bore, g.arc_left, g.faces, y, z)
     HR = _thickness(bore, g.arc_right, g.faces, y, z)
     Hc = _thickness(bore, g.arc_centre, g.centres, y, z)
@@ -568,8 +573,10 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
       active-set iterations from the Guembel set, declared constant to differentiation;
     - ``force(y, z, ydot, zdot, speed, mask) -> F`` (2x1, N): one sparse solve of the film
       equations on that active set and the force; CasADi differentiates only this one;
-    - ``state -> (P, changes, violation)``: the nodal pressures (n_theta x n_axial/2,
-      dimensionless), how many nodes the next iteration would switch, and the largest
+    - ``state -> (P, P_faces, changes, violation)``: the nodal pressures (n_theta x
+      n_axial/2, dimensionless), those on the step faces (``edges``: one row per face of
+      :func:`step_faces`, else none), how many nodes the next iteration would switch, and
+      the largest
       complementarity violation ``max(-min(P, 0), -min(A P - f, 0) on cavitated nodes)``
       relative to max |f| (0 for the exact discrete solution).
 
@@ -632,9 +639,11 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     changes = ca.sum1(ca.fabs(next_mask(P) - mask))
     fs = ca.fmax(ca.mmax(ca.fabs(f0)), 1e-300)  # no source at all (the centre): no violation
     viol = ca.fmax(ca.mmax(ca.fmax(-P, 0.0)), ca.mmax(ca.fmax(-lam * (1.0 - mask), 0.0))) / fs
+    nf = len(on_faces)
+    faces = ca.reshape(P[n * m :], m, nf).T if nf else ca.MX(0, m)
     state = ca.Function("finite_film_state", mx,
-                        [ca.reshape(P[: n * m], m, n).T, changes, viol], names,
-                        ["P", "changes", "violation"])
+                        [ca.reshape(P[: n * m], m, n).T, faces, changes, viol], names,
+                        ["P", "P_faces", "changes", "violation"])
     return active, force, state
 
 

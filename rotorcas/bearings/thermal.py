@@ -50,7 +50,13 @@ cell into the cavitated one, for Swift-Stieber cavitation (the pressure flow van
 the cell, ``dp/dtheta = 0`` at the rupture, but the rupture lies within a cell of the face:
 at L/D = 1, eps 0.8, 48 x 8, the face flux is 0.45 % off the converged rupture flow, its
 Couette part alone 4.3 %), and the Couette flow for Guembel's (whose clipped pressure has no
-rupture condition).
+rupture condition).  Where the film ends on a step of the bore, the flux is that of the
+film side: for the default Swift-Stieber film (``quadrature="edges"``), whose step faces
+carry a pressure of their own, through the film cell's half cell to the face at ``p = 0``;
+for the cells-only film the Rayleigh step's face flux (its conductance and Couette
+thickness); the two agree to 0.5-0.7 % in ``Q_r`` on the pocket and offset-halves bores
+(the face-mean thickness used before put the cells-only ``Q_r`` 78 % high there, and the
+default film's end on the face went uncounted).
 
 The film of a plain full bearing is the Swift-Stieber one all round: it starts upstream of
 h_max (36-42 deg at L/D = 1, eps 0.2-0.8), where the film's pressure and its gradient rise
@@ -83,6 +89,7 @@ from .._validate import choice, finite, fmt, positive
 from ..errors import ModelError
 from ..schema import LIST, NUM, STR, param
 from .geometry import TWO_PI, Bore
+from .reynolds import step_faces
 
 __all__ = ["LAWS", "EffectiveTemperature", "FilmHeat", "film_heat_finite", "film_heat_short"]
 
@@ -356,7 +363,25 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
     w *= dx / 3.0
     pbar = p @ w
     land = ~groove & ~np.roll(groove, -1)
-    pois = 0.5 * float(np.sum((hf * (np.roll(pbar, -1) - pbar))[land]))
+    # a Swift-Stieber film with the step faces' pressures (quadrature "edges"): each side of
+    # a step face reaches the face's own pressure through its half cell, with its own h
+    faces, pface = brg.step_face_pressure(y, z, 0.0, 0.0, speed)
+    hl = np.array([_thickness(bore.arcs[g.arc_left[i]], y, z, g.faces[i]) for i in faces])
+    hr = np.array([_thickness(bore.arcs[g.arc_right[i]], y, z, g.faces[i]) for i in faces])
+    on_face = np.zeros(n, dtype=bool)
+    on_face[faces] = True
+    # the cells-only film's own flux through a step face (the Rayleigh step's, module notes
+    # of reynolds): conductance h_k^3 = 2 / (h_L^-3 + h_R^-3), Couette thickness h*
+    steps = np.array(step_faces(bore, g), dtype=int)
+    h3k, hstar = np.asarray(hf, dtype=float) ** 3, np.asarray(hf, dtype=float).copy()
+    for i in steps:
+        a = _thickness(bore.arcs[g.arc_left[i]], y, z, g.faces[i])
+        b = _thickness(bore.arcs[g.arc_right[i]], y, z, g.faces[i])
+        h3k[i] = 2.0 / (a**-3 + b**-3)
+        hstar[i] = (a**-2 + b**-2) / (a**-3 + b**-3)
+    pois = 0.5 * float(np.sum((hf * (np.roll(pbar, -1) - pbar))[land & ~on_face]))
+    fbar = pface @ w
+    pois += 0.5 * float(np.sum(hl * (fbar - pbar[faces]) + hr * (pbar[(faces + 1) % n] - fbar)))
     dpdx = (4.0 * p[:, 1] - p[:, 2]) / (2.0 * dx)
     side = 2.0 * float(np.sum((h**3 / (12.0 * eta) * dpdx * R * dth)[~groove]))
     # recirculating flow per unit length at each axial node: ruptures and land-to-groove faces
@@ -373,9 +398,20 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
         # discrete continuity balances (first order without it: the rupture lies within a
         # cell of the face); Guembel: the Couette flow (its clipped pressure has no
         # rupture condition; the face term would tend to half the pressure flow at h_min)
-        q[j] = 0.5 * speed * R * float(np.sum(hf[rupture]))
+        rupture &= ~on_face
+        q[j] = 0.5 * speed * R * float(np.sum(hstar[rupture]))
         if swift:
-            q[j] += float(np.sum(hf[rupture] ** 3 / (12.0 * eta * R) * col[rupture] / dth))
+            q[j] += float(np.sum(h3k[rupture] / (12.0 * eta * R) * col[rupture] / dth))
+        # a step face with its own pressure: a film that ends on it (p = 0 there, whatever
+        # the far cell holds) carries the film side's flux through its half cell; one that
+        # crosses it and ends in the far cell, the far side's from the face
+        left = film[faces]
+        ends = left & (pface[:, j] <= 0.0)
+        beyond = left & (pface[:, j] > 0.0) & (col[(faces + 1) % n] <= 0.0)
+        q[j] += float(np.sum(0.5 * speed * R * hl[ends] + hl[ends] ** 3 / (12.0 * eta * R)
+                             * col[faces[ends]] / (0.5 * dth)))
+        q[j] += float(np.sum(0.5 * speed * R * hr[beyond] + hr[beyond] ** 3
+                             / (12.0 * eta * R) * pface[beyond, j] / (0.5 * dth)))
         q[j] += float(np.sum(0.5 * speed * R * hf[into]
                              - hf[into] ** 3 / (12.0 * eta * R) * (col[nxt][into] - col[into])
                              / (0.5 * dth)))

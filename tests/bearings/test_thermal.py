@@ -93,6 +93,28 @@ def test_finite_film_every_bore(cavitation):
                                             rel=1e-14)
 
 
+@pytest.mark.parametrize("kind", ["pocket", "offset-halves"])
+def test_swift_stieber_flows_where_the_film_ends_on_a_step(kind):
+    """The journal towards the pocket (eps 0.5, L/D 0.5): the film ends on the pocket's
+    diverging step.  The default film, 48 x 8 with the step faces' pressures, puts the end
+    on the face (its pressure 0 there, the recess cell just past it still a little
+    pressurised) and takes the film side's flux through its half cell; the cells-only film,
+    whose end falls in the recess cell, the Rayleigh step's own face flux.  Two
+    discretisations, one limit: the cells-only film on 192 cells (first order at the step,
+    0.1 % from its 384-cell value in Q_r, 0.2 % in Q_s) and the default agree to 0.5-0.7 %
+    in Q_r, 0.2-0.3 % in Q and 0.7-0.8 % in Q_s (asserted 1.5, 1 and 2 %).  Before, the
+    face-mean thickness gave the cells-only film Q_r = 2.28e-6 m^3/s, 78 % high, and the
+    default missed the rupture (6.4e-7, half)."""
+    kw = dict(length=0.01, diameter=0.02, clearance=30e-6, viscosity=0.03,
+              cavitation="reynolds")
+    y, z = 0.0, 0.5 * 30e-6
+    default = rc.FiniteBearing(kind, **kw).film_heat(y, z, 500.0)
+    cells = rc.FiniteBearing(kind, grid=(192, 8), **kw).film_heat(y, z, 500.0)
+    assert default.recirculating_flow == pytest.approx(cells.recirculating_flow, rel=0.015)
+    assert default.inflow == pytest.approx(cells.inflow, rel=0.01)
+    assert default.side_flow == pytest.approx(cells.side_flow, rel=0.02)
+
+
 def _reference_film(eps, n, m, start_at_hmax, guess=None):
     """Independent Swift-Stieber film of a plain 360 deg bearing at L/D = 1 (numpy/scipy,
     no rotorcas): ``d/dth(H^3 dP/dth) + d/dzeta(H^3 dP/dzeta) = 6 dH/dth``, ``H = 1 + eps
