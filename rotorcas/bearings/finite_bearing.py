@@ -447,15 +447,20 @@ class FiniteBearing(JournalBearing):
         at the cell-centre angles theta (rad) and the axial nodes x (m, ends included)."""
         y, z = self._check_position(y, z)
         g = self.film_grid
-        n_axial = g.n_axial
-        x = np.linspace(-0.5 * self.length, 0.5 * self.length, n_axial + 1)
-        scale = self.viscosity * self.radius**2 / self.clearance**2
-        half = self._pressure_half(y, z, ydot, zdot, speed)
-        full = np.zeros((g.n_theta, n_axial + 1))
+        x = np.linspace(-0.5 * self.length, 0.5 * self.length, g.n_axial + 1)
+        return g.centres.copy(), x, self._full_length(self._pressure_half(y, z, ydot, zdot,
+                                                                          speed))
+
+    def _full_length(self, half: np.ndarray) -> np.ndarray:
+        """Pa at the axial nodes, ends included (zero there), from the dimensionless
+        pressure on the half length (rows: nodes round the bore; columns: j = 1..n_axial/2,
+        the last on the mid-plane), mirrored about the mid-plane."""
+        n_axial = self.film_grid.n_axial
         m = n_axial // 2
+        full = np.zeros((half.shape[0], n_axial + 1))
         full[:, 1 : m + 1] = half
         full[:, m + 1 : n_axial] = half[:, : m - 1][:, ::-1]
-        return g.centres.copy(), x, scale * full
+        return self.viscosity * self.radius**2 / self.clearance**2 * full
 
     def step_face_pressure(self, y: float, z: float, ydot: float, zdot: float, speed: float
                            ) -> tuple[np.ndarray, np.ndarray]:
@@ -470,12 +475,7 @@ class FiniteBearing(JournalBearing):
         if self.cavitation != "reynolds" or self.quadrature != "edges":
             return np.zeros(0, dtype=int), np.zeros((0, g.n_axial + 1))
         faces = np.array(step_faces(self.bore, g), dtype=int)
-        half = self._reynolds[2](y, z, ydot, zdot, speed)[1].full()
-        m = g.n_axial // 2
-        full = np.zeros((faces.size, g.n_axial + 1))
-        full[:, 1 : m + 1] = half
-        full[:, m + 1 : g.n_axial] = half[:, : m - 1][:, ::-1]
-        return faces, self.viscosity * self.radius**2 / self.clearance**2 * full
+        return faces, self._full_length(self._reynolds[2](y, z, ydot, zdot, speed)[1].full())
 
     def _pressure_half(self, y, z, ydot, zdot, speed) -> np.ndarray:
         if self.cavitation == "elrod-adams":

@@ -372,25 +372,36 @@ def _jump(bore: Bore, g: FilmGrid, i: int) -> float:
     return hr - hl if abs(hr - hl) > 1e-9 * (abs(hl) + abs(hr)) else 0.0
 
 
+def _nodes_round(g: FilmGrid, faces) -> tuple[list[float], list[float]]:
+    """The quadrature nodes round the bore, every cell centre followed by face ``i + 1/2``
+    where ``i in faces``: their angles and the lengths of the segments from each node to
+    the next (rad)."""
+    angles, lengths = [], []
+    for i in range(g.n_theta):
+        angles.append(float(g.centres[i]))
+        if i in faces:
+            angles.append(float(g.faces[i]))
+            lengths += [0.5 * g.dtheta, 0.5 * g.dtheta]
+        else:
+            lengths.append(g.dtheta)
+    return angles, lengths
+
+
 def _force_from_nodes(P, weights, g: FilmGrid, scale: float, faces=None):
     """``-R int int p n dtheta dx`` from the nodal pressures (SX, n_theta x axial nodes), the
     edge faces' pressures (``faces``: ``{i: (alpha, beta)}`` of :func:`_face_pressures`)
     inserted as nodes between cells ``i`` and ``i + 1``."""
     faces = faces or {}
     n = g.n_theta
-    angles, lengths, rows = [], [], []
+    angles, lengths = _nodes_round(g, faces)
+    rows = []
     for i in range(n):
-        angles.append(float(g.centres[i]))
         rows.append(P[i, :])
         if i in faces:
             alpha, beta = faces[i]
             a, b = P[i, :], P[(i + 1) % n, :]
             rows.append(beta * ca.DM.ones(1, P.shape[1]) if alpha is None
                         else a + alpha * (b - a) + beta)
-            angles.append(float(g.faces[i]))
-            lengths += [0.5 * g.dtheta, 0.5 * g.dtheta]
-        else:
-            lengths.append(g.dtheta)
     W = _positive_part_weights(ca.vertcat(*rows), lengths)
     total = ca.mtimes(W, ca.DM(weights))
     normals = ca.DM(np.vstack([np.cos(angles), np.sin(angles)]))
@@ -657,18 +668,15 @@ def _trapezoid_force(P, bore: Bore, g: FilmGrid, on_faces: list[int], weights, s
     cells = ca.reshape(P[: n * m], m, n)  # column i holds P[i, 1..m]
     at_face = {i: q for q, i in enumerate(on_faces)}
     grooves = {i for i in _edge_faces(bore, g) if bool(g.groove[i]) != bool(g.groove[(i + 1) % n])}
-    columns, angles, lengths = [], [], []
+    angles, lengths = _nodes_round(g, at_face.keys() | grooves)
+    columns = []
     for i in range(n):
         columns.append(cells[:, i])
-        angles.append(float(g.centres[i]))
-        if i in at_face or i in grooves:
-            q = at_face.get(i)
-            columns.append(ca.MX(ca.DM.ones(m) * supply) if q is None
-                           else P[(n + q) * m : (n + q + 1) * m])
-            angles.append(float(g.faces[i]))
-            lengths += [0.5 * g.dtheta, 0.5 * g.dtheta]
-        else:
-            lengths.append(g.dtheta)
+        if i in at_face:
+            q = at_face[i]
+            columns.append(P[(n + q) * m : (n + q + 1) * m])
+        elif i in grooves:
+            columns.append(ca.MX(ca.DM.ones(m) * supply))
     L = np.asarray(lengths)
     w = 0.5 * (L + np.roll(L, 1))  # node k's share of its two segments
     normals = np.vstack([np.cos(angles), np.sin(angles)]) * w

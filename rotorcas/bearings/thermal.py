@@ -365,20 +365,21 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
     land = ~groove & ~np.roll(groove, -1)
     # a Swift-Stieber film with the step faces' pressures (quadrature "edges"): each side of
     # a step face reaches the face's own pressure through its half cell, with its own h
-    faces, pface = brg.step_face_pressure(y, z, 0.0, 0.0, speed)
-    hl = np.array([_thickness(bore.arcs[g.arc_left[i]], y, z, g.faces[i]) for i in faces])
-    hr = np.array([_thickness(bore.arcs[g.arc_right[i]], y, z, g.faces[i]) for i in faces])
-    on_face = np.zeros(n, dtype=bool)
-    on_face[faces] = True
+    # the step faces and their one-sided thicknesses
+    steps = np.array(step_faces(bore, g), dtype=int)
+    hl = np.array([_thickness(bore.arcs[g.arc_left[i]], y, z, g.faces[i]) for i in steps])
+    hr = np.array([_thickness(bore.arcs[g.arc_right[i]], y, z, g.faces[i]) for i in steps])
     # the cells-only film's own flux through a step face (the Rayleigh step's, module notes
     # of reynolds): conductance h_k^3 = 2 / (h_L^-3 + h_R^-3), Couette thickness h*
-    steps = np.array(step_faces(bore, g), dtype=int)
     h3k, hstar = np.asarray(hf, dtype=float) ** 3, np.asarray(hf, dtype=float).copy()
-    for i in steps:
-        a = _thickness(bore.arcs[g.arc_left[i]], y, z, g.faces[i])
-        b = _thickness(bore.arcs[g.arc_right[i]], y, z, g.faces[i])
-        h3k[i] = 2.0 / (a**-3 + b**-3)
-        hstar[i] = (a**-2 + b**-2) / (a**-3 + b**-3)
+    h3k[steps] = 2.0 / (hl**-3 + hr**-3)
+    hstar[steps] = (hl**-2 + hr**-2) / (hl**-3 + hr**-3)
+    # the film with the step faces' own pressures (its faces are the steps; none otherwise)
+    faces, pface = brg.step_face_pressure(y, z, 0.0, 0.0, speed)
+    if not faces.size:
+        hl, hr = hl[:0], hr[:0]
+    on_face = np.zeros(n, dtype=bool)
+    on_face[faces] = True
     pois = 0.5 * float(np.sum((hf * (np.roll(pbar, -1) - pbar))[land & ~on_face]))
     fbar = pface @ w
     pois += 0.5 * float(np.sum(hl * (fbar - pbar[faces]) + hr * (pbar[(faces + 1) % n] - fbar)))

@@ -149,10 +149,8 @@ def refuse_outside_bores(q: np.ndarray, t: np.ndarray, method: str, system: Dyna
         names the first such time, the bearing and the eccentricity, and the largest of the
         run; ``solver=method``, ``status="outside the bore"``.
     """
-    if system.nonlinearity != "film" or system.journals is None:
-        return
-    ecc = system.eccentricity(q)
-    if ecc is None or not ecc.size:
+    ecc = system.eccentricity(q) if system.nonlinearity == "film" else None
+    if ecc is None or system.journals is None:  # no rotor model, no journals: nothing to judge
         return
     out = np.any(ecc >= 1.0, axis=1)
     if not np.any(out):
