@@ -66,6 +66,7 @@ import numpy as np
 
 from ..compiled import fast
 from ..errors import ConvergenceError, ModelError
+from .active_set import until_settled
 from .geometry import Bore
 from .reynolds import FilmGrid, _axial, face_fields
 
@@ -689,8 +690,8 @@ class ElrodAdamsFilm:
         groove = ca.DM(self._groove.astype(float))
         nc = self._groove.size
 
-        def solve(mask):
-            J, b = system(*mx, mask)
+        def solve(mask, syms=mx):
+            J, b = system(*syms, mask)
             return ca.solve(J, -b, "qr")
 
         def next_mask(u, mask):
@@ -698,11 +699,12 @@ class ElrodAdamsFilm:
             fill = ca.if_else(u > 1.0, 1.0, 0.0)
             return ca.fmax(mask * grow + (1.0 - mask) * fill, groove)
 
-        mask = ca.DM.ones(nc)
-        u = solve(mask)
-        for _ in range(iterations):
-            mask = next_mask(u, mask)
-            u = solve(mask)
+        # skipped once an update leaves the split unchanged (the unrolled result, exactly)
+        ones = ca.DM.ones(nc)
+        syms = [ca.MX.sym(s) for s in names]
+        u, mask = until_settled("elrod_adams_active_set", syms, mx,
+                                lambda msk: solve(msk, syms), next_mask, solve(ones), ones,
+                                iterations)
         active = ca.Function("elrod_adams_active_set", mx, [ca.stop_diff(mask, 1)], names,
                              ["mask"], {"never_inline": True})
         msym = ca.MX.sym("mask", nc)

@@ -172,6 +172,10 @@ class FiniteBearing(JournalBearing):
         ``max(8, n_theta // 3)``;
         from the Guembel set the iteration settled within ``n_theta / 9`` at L/D 0.25 and
         0.5 but needed ``n_theta / 4.5`` next to a pocket at L/D 1: the margin is 1.5).
+        A bound, not a cost: once an update leaves the active set unchanged the rest are
+        skipped (a switch that evaluates only the branch it takes), with the fully unrolled
+        result bit for bit, so a call pays for the iterations its state needs (the default
+        films' force + Jacobian 1.5-1.9 times faster than unrolled in full).
         The numpy-level calls (``force``, ``equilibrium``, ``coefficients``) check that the
         last one changed nothing and raise ConvergenceError otherwise.
     extrapolation : {"none", "richardson"}

@@ -72,7 +72,9 @@ The discrete complementarity problem ``P >= 0, A P - f >= 0, P (A P - f) = 0`` (
 M-matrix of the discrete operator, negated) is solved by the primal-dual active-set method
 (semismooth Newton on ``min(P, A P - f) = 0``), unrolled for a fixed number of iterations in
 an MX graph: each iteration solves the film equations on the film nodes with ``P = 0`` on the
-cavitated ones (sparse LU).  For an M-matrix the iteration converges monotonically in a
+cavitated ones (sparse LDL), and once an update leaves the active set unchanged the rest are
+skipped (:func:`rotorcas.bearings.active_set.until_settled`: the same result, bit for bit, at
+the cost of the iterations needed).  For an M-matrix the iteration converges monotonically in a
 finite number of steps and then stays put, so the unrolled graph returns the exact discrete
 solution once enough iterations are unrolled (``FiniteBearing.lcp_status`` checks it).  The active
 set enters through comparisons, whose derivative is zero: CasADi differentiates the final
@@ -124,6 +126,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ModelError
+from .active_set import until_settled
 from .geometry import TWO_PI, Bore
 
 __all__ = ["FilmGrid", "face_fields", "film_grid", "fits_grid", "guembel_force_sx",
@@ -608,27 +611,28 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     system = ca.Function("film_system", sx, [A_sx, f_sx], names, ["A", "f"])
     mx = [ca.MX.sym(s) for s in names]
     A0, f0 = system(*mx)
-    d = ca.diag(A0)
     ones = ca.DM.ones(f0.shape[0])
     n, m = grid.n_theta, grid.n_axial // 2
     on_faces = step_faces(bore, grid) if edges else []
 
-    def masked_solve(mask):
+    def masked_solve(mask, A=A0, f=f0):
         # film equations on the film nodes, P = 0 on the cavitated ones; symmetric
         D = ca.diag(mask)
-        return ca.solve(ca.mtimes(D, ca.mtimes(A0, D)) + ca.diag(ones - mask), mask * f0, "ldl")
+        return ca.solve(ca.mtimes(D, ca.mtimes(A, D)) + ca.diag(ones - mask), mask * f, "ldl")
 
     groove = ca.DM(np.concatenate([np.repeat(grid.groove.astype(float), m),
                                    np.zeros(len(on_faces) * m)]))
 
-    def next_mask(P):
-        return ca.fmax(ca.if_else(P - (ca.mtimes(A0, P) - f0) / d > 0, 1.0, 0.0), groove)
+    def next_mask(P, A=A0, f=f0):
+        return ca.fmax(ca.if_else(P - (ca.mtimes(A, P) - f) / ca.diag(A) > 0, 1.0, 0.0),
+                       groove)
 
-    P = ca.solve(A0, f0, "ldl")
-    mask = ones
-    for _ in range(iterations):
-        mask = next_mask(P)
-        P = masked_solve(mask)
+    # skipped once an update leaves the active set unchanged (the unrolled result, exactly)
+    A_sym, f_sym = ca.MX.sym("A", A0.sparsity()), ca.MX.sym("f", f0.shape[0])
+    P, mask = until_settled("finite_film_active_set", [A_sym, f_sym], [A0, f0],
+                            lambda msk: masked_solve(msk, A_sym, f_sym),
+                            lambda P, _: next_mask(P, A_sym, f_sym),
+                            ca.solve(A0, f0, "ldl"), ones, iterations)
     active = ca.Function("finite_film_active_set", mx, [ca.stop_diff(mask, 1)], names,
                          ["mask"], {"never_inline": True})
     msym = ca.MX.sym("mask", f0.shape[0])
