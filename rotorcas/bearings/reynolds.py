@@ -114,7 +114,15 @@ issue 25, item 5):
   squared that varies with the state): the error around the bore does not cancel by
   Richardson.  A tail located by ``sqrt(p)`` from the last two film nodes (tried in issue 25)
   made the force jump where an end crossed a node (the trapezoid's share of the last segment
-  against the tail's, ``p h / 6``) and was removed.
+  against the tail's, ``p h / 6``) and was removed.  Ends inside the cells in the equations
+  themselves (the last film cell's pressure ``c s^2``, ``c`` from the half cell beyond, a cut
+  control volume, a Newton step per active-set update; tried in issue 25) make the error
+  regular: on the cylindrical bore at eps 0.9, 48 x 8, its spread over one cell of journal
+  directions fell from 1.2 % to 0.11 % of the load, it converged at order 2 (1.0 % to
+  0.26 % from 48 to 96 cells) and a Richardson step around the bore cancelled it (within
+  0.14 % on the smooth bores at 72 x 8 with 48 x 8).  In this MX form it cost 5-7 times a
+  plain film per cell, and the plain film on 144 x 8 (extrapolated along x) was as close for
+  less, so it is not in the package.
 """
 
 from __future__ import annotations
