@@ -9,9 +9,10 @@ builds the compiled functions), the mean Newton iterations, and the 1X amplitude
 bearing; then the film alone (``ElrodAdamsFilm.step`` with its Jacobian, the unit of the
 transient's cost) against the compiled Swift-Stieber force + Jacobian.
 
-Measured (one thread, quiet machine): Swift-Stieber 5.8 ms a step, Elrod-Adams 7.1 ms
-(1.2x); one film step with its Jacobian 0.83 ms against Swift-Stieber's compiled force +
-Jacobian 0.88 ms; 1X at the bearing 2.7983e-6 and 2.7964e-6 m.
+Measured (one thread, quiet machine): Swift-Stieber 3.4 ms a step, Elrod-Adams 7.2 ms
+(2.1x); one film step with its Jacobian 0.93 ms against Swift-Stieber's compiled force +
+Jacobian 0.29 ms (0.47 ms and 6.0 ms a step before its active-set iteration stopped once
+settled, issue 25); 1X at the bearing 2.7947e-6 and 2.7964e-6 m.
 
 Run: ``OPENBLAS_NUM_THREADS=1 PYTHONPATH=. python benchmarks/bench_elrod_adams.py``
 """

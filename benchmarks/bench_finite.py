@@ -10,9 +10,10 @@ integrator pays), with the ratio to the short bearing (cylindrical, L/D = 1).
 Part 2 (issue 25, item 5): for every bore (cylindrical, pocket, three-lobe, three-lobe-
 offset, elliptical, offset-halves, axial-groove fed at 0.1 MPa), L/D = 0.5, and every model
 (the "gumbel" default, the previous "gumbel" default, plain 72 x 16, the "reynolds" edge
-film, 72 x 8 extrapolated along x with 72 x 4, the "reynolds" default, 48 x 8 (54 x 8
-grooved) with the step faces' pressures as unknowns, the same grid cells only (the former
-default), and, cylindrical bore only, the table of the gumbel default), at eps =
+film, 72 x 8 extrapolated along x with 72 x 4, the same on 144 x 8, the "reynolds"
+default, 48 x 8 (54 x 8 grooved) with the step faces' pressures as unknowns, the same grid
+cells only (the former default), and, cylindrical bore only, the table of the gumbel
+default), at eps =
 0.3, 0.6, 0.9: force + Jacobian time per call (the minimum over repeats: the machine is
 shared) and the error of the load (magnitude, %) and of the attitude (deg), at the journal
 direction -50 deg and the worst of the directions -90 to 90 deg by 15, against the converged
@@ -46,12 +47,14 @@ within 0.003 %.  The "reynolds" films (their references re-made with the step fa
 pressures as unknowns, which put the offset lobes' reference within 0.25 % of 108 x 12, 1.3 %
 before), worst over the directions: the default 48 x 8 0.34 % / 0.1 deg (cylindrical),
 2.3-2.4 % / 0.45 deg (lobed, elliptical), 2.5-3.3 % / 0.55-0.95 deg (pocket, offset-halves,
-grooves), 400-430 us; the cells-only 48 x 8 the same on the smooth bores and 5.0 % (offset
-lobes), 6.8 % (pocket), 7.0 % (grooves) and 9.0 % (offset-halves), 370-435 us; the edge film
-72 x 8 0.05 %, 0.76-0.79 % and 1.5-1.9 % at 960-1340 us (within 0.2 % / 0.1 deg at eps 0.3 and
-0.6 but on the pocket, offset-halves and grooves at eps 0.6); the references move 0.15 %
-(cylindrical), 0.23-0.25 % (lobed, elliptical) and 0.58-0.75 % (pocket, offset-halves,
-grooves) from 108 x 12.
+grooves), 290-350 us (400-430 before the active-set iteration stopped once settled); the
+cells-only 48 x 8 the same on the smooth bores and 5.0 % (offset lobes), 6.8 % (pocket),
+7.0 % (grooves) and 9.0 % (offset-halves), 290-320 us; the edge film 72 x 8 0.05 % / 0.05
+deg (cylindrical: the goal met), 0.76-0.79 % and 1.5-1.9 % at 660-810 us (960-1340 before;
+within 0.2 % / 0.1 deg at eps 0.3 and 0.6 but on the pocket, offset-halves and grooves at
+eps 0.6); the same on 144 x 8 (the "fine edge film") 0.03 %, 0.10-0.11 % and 0.26-0.28 %,
+within 0.07 deg, at 1.8-2.3 ms; the references move 0.15 % (cylindrical), 0.23-0.25 %
+(lobed, elliptical) and 0.58-0.75 % (pocket, offset-halves, grooves) from 108 x 12.
 
 Run: ``PYTHONPATH=. python benchmarks/bench_finite.py [--refresh]``
 """
@@ -221,6 +224,10 @@ def accuracy(refresh: bool) -> None:
                   ("reynolds edge film", bearing(kind, grid=(72, 8), cavitation="reynolds",
                                                  quadrature="edges",
                                                  extrapolation="richardson"), "reynolds_ref"),
+                  ("reynolds fine edge film", bearing(kind, grid=(144, 8), cavitation="reynolds",
+                                                      quadrature="edges",
+                                                      extrapolation="richardson"),
+                   "reynolds_ref"),
                   ("reynolds default", bearing(kind, cavitation="reynolds"), "reynolds_ref"),
                   ("reynolds cells only", bearing(kind, cavitation="reynolds",
                                                   grid=(54 if kind == "axial-groove" else 48,

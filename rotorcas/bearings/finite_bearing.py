@@ -43,7 +43,7 @@ _DEFAULT_FILM = {"gumbel": {"extrapolation": "richardson", "quadrature": "edges"
 # "reynolds": the plain 48 x 8 with the step faces' pressures as unknowns and nodes of the
 # force ("edges"), at about the cells-only film's cost and 2.1-2.8 times closer to the
 # converged film next to the steps and grooves, the same on the smooth bores; the edge film
-# (72 x 8 extrapolated along x with 72 x 4) is 1.5-7 times closer again at three times the
+# (72 x 8 extrapolated along x with 72 x 4) is 1.5-7 times closer again at 2.3 times the
 # cost and is an option (benchmarks/bench_finite.py)
 
 
@@ -137,16 +137,19 @@ class FiniteBearing(JournalBearing):
         default (48, 8) with the step faces (``quadrature="edges"``) within 0.34 % and 0.1
         deg on the cylindrical bore, 2.3-2.4 % and 0.45 deg on the lobed and elliptical
         ones, 2.5-3.3 % and 0.55-0.95 deg on the pocket, offset-halves and grooved bores,
-        at 400-430 us for force + Jacobian (the cells-only (48, 8), the former default:
+        at 290-350 us for force + Jacobian (the cells-only (48, 8), the former default:
         the same on the smooth bores, 5-9 % and 1.1-2.1 deg next to steps and grooves);
         the edge film, ``grid=(72, 8), quadrature="edges", extrapolation="richardson"``
         (along x, with (72, 4)), within 0.2 % and 0.1 deg on most bores up to eps 0.6,
-        0.05 % on the cylindrical bore at eps 0.9, 0.76-0.79 % and 0.12 deg on the lobed
+        0.05 % and 0.05 deg on the cylindrical bore at eps 0.9 (the issue's goal, 0.2 % and
+        0.1 deg at 1 ms up to eps 0.9, met there), 0.76-0.79 % and 0.12 deg on the lobed
         and elliptical bores and 1.5-1.9 % and 0.5 deg next to steps and grooves at eps
-        0.9, at 1.0-1.3 ms.  The issue's goal, 0.2 % and 0.1 deg at 1 ms up to eps 0.9, is
-        met by neither: around the bore the Swift-Stieber error is second order but
-        irregular (the film's ends fall anywhere among the cells;
-        :mod:`rotorcas.bearings.reynolds`).
+        0.9, at 0.66-0.81 ms; on ``grid=(144, 8)`` likewise within 0.03 % on the
+        cylindrical bore, 0.10-0.11 % on the lobed and elliptical ones and 0.26-0.28 % next
+        to steps and grooves (0.07 deg), about the reference's own uncertainty there, at
+        1.8-2.3 ms.  Around the bore the Swift-Stieber error is second order but irregular
+        (the film's ends fall anywhere among the cells; :mod:`rotorcas.bearings.reynolds`),
+        so the goal needs cells, not a Richardson step.
     cavitation : {"gumbel", "reynolds", "elrod-adams"}
         "gumbel": the full-film solution clipped at p = 0, as ShortBearing does (exact
         discrete solve by sine modes along x).  "reynolds": Swift-Stieber, p >= 0 with the
