@@ -49,7 +49,7 @@ before), worst over the directions: the default 48 x 8 0.34 % / 0.1 deg (cylindr
 2.3-2.4 % / 0.45 deg (lobed, elliptical), 2.5-3.3 % / 0.55-0.95 deg (pocket, offset-halves,
 grooves), 290-350 us (400-430 before the active-set iteration stopped once settled); the
 cells-only 48 x 8 the same on the smooth bores and 5.0 % (offset lobes), 6.8 % (pocket),
-7.0 % (grooves) and 9.0 % (offset-halves), 290-320 us; the edge film 72 x 8 0.05 % / 0.05
+7.0 % (grooves) and 9.0 % (offset-halves), 290-330 us; the edge film 72 x 8 0.05 % / 0.05
 deg (cylindrical: the goal met), 0.76-0.79 % and 1.5-1.9 % at 660-810 us (960-1340 before;
 within 0.2 % / 0.1 deg at eps 0.3 and 0.6 but on the pocket, offset-halves and grooves at
 eps 0.6); the same on 144 x 8 (the "fine edge film") 0.03 %, 0.10-0.11 % and 0.26-0.28 %,
