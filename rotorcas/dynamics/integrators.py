@@ -11,6 +11,7 @@ refuses a step beyond its stability limit instead of returning an exploding answ
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from typing import Any
 
 import casadi as ca
@@ -95,8 +96,12 @@ def sundials(
     chunk: int = 2000,
     progress: Progress | None = None,
     max_steps: int = 500000,
+    check: Callable[[np.ndarray, np.ndarray], None] | None = None,
 ) -> tuple[np.ndarray, bool, dict[str, Any]]:
-    """Integrate with CasADi's ``cvodes`` or ``idas`` and return the states on ``t``."""
+    """Integrate with CasADi's ``cvodes`` or ``idas`` and return the states on ``t``.
+
+    ``check(X, t)``, if given, judges every chunk as it ends (its states, the chunk's start
+    included, and their times) and may raise to stop the run there."""
     n, nb2 = system.n, system.E.shape[0]
     Aq, Av, fc, fs, MB = _accel_parts(system)
     xs = ca.SX.sym("x", 2 * n)
@@ -172,6 +177,8 @@ def sundials(
             state["z"] = res["zf"].full()[:, -1]
         nsteps = F.stats().get("nsteps", 0)
         stats["n_steps"] += int(sum(nsteps) if isinstance(nsteps, list) else nsteps)
+        if check is not None:
+            check(np.vstack([state["x"], X]), t[done : done + m + 1])
         out.append(X)
         state["x"] = X[-1]
 

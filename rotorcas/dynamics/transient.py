@@ -342,10 +342,11 @@ def integrate(
         q, qd = X[:, :n], X[:, n:]
         refuse_outside_bores(q, t, "rk4", system)
     else:
-        X, completed, stats = sundials(system, method, np.concatenate([q0, v0]), t, rtol, atol,
-                                       chunk, progress, max_steps)
+        # judged chunk by chunk: a run that leaves the bore stops at the chunk where it does
+        X, completed, stats = sundials(
+            system, method, np.concatenate([q0, v0]), t, rtol, atol, chunk, progress,
+            max_steps, check=lambda X, tc: refuse_outside_bores(X[:, :n], tc, method, system))
         q, qd = X[:, :n], X[:, n:]
-        refuse_outside_bores(q, t[: q.shape[0]], method, system)
     tt = t[: q.shape[0]]
     period, change, mismatch = _steady(tt, system, q, qd, revolutions, steady_tol)
     info["period_multiple"] = period

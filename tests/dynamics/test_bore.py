@@ -140,6 +140,30 @@ def test_cvodes_does_not_carry_a_film_past_the_clearance_circle():
     assert abs(top[0] - top[1]) < 3e-3
 
 
+def test_cvodes_stops_at_the_chunk_where_a_journal_leaves_its_bore():
+    """The refusal is judged chunk by chunk: a run that leaves the bore within its first
+    revolution stops in the chunk where it does, not at t_end forty revolutions on."""
+    w = 400.0
+    T = 2 * np.pi / w
+    seen = []
+
+    def progress(done, total):
+        seen.append((done, total))
+        return True
+
+    with pytest.raises(rc.ConvergenceError) as cv:
+        rc.simulate(_short_rotor("three-lobe", 1e-3), w, method="cvodes", t_end=40 * T,
+                    dt=T / 64, nonlinearity="film", x0="equilibrium", chunk=8,
+                    progress=progress)
+    assert cv.value.status == "outside the bore"
+    t_out = float(re.search(r"circle at t=([\d.e-]+) s", str(cv.value)).group(1))
+    assert t_out < T
+    # every chunk that ended ended inside; the one that left was the next (8 steps on)
+    assert seen and seen[-1][1] == 40 * 64
+    assert all(done * T / 64 < t_out for done, _ in seen)
+    assert t_out <= (seen[-1][0] + 8) * T / 64 + 1e-12
+
+
 def test_a_failed_cvodes_film_run_says_a_journal_may_have_reached_its_wall():
     """The pocket bore's film is not a number past the land's circle: cvodes' steps shrink to
     nothing (CV_TOO_MUCH_WORK) where Newmark stops with the journal at eccentricity 0.995.
