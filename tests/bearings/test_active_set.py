@@ -5,8 +5,6 @@ the same discrete problem, and the iteration bound costing nothing once settled.
 import casadi as ca
 import numpy as np
 import pytest
-import scipy.sparse as sp
-import scipy.sparse.linalg as spl
 
 import rotorcas as rc
 from rotorcas.bearings.active_set import until_settled
@@ -98,32 +96,14 @@ def test_until_settled_runs_every_iteration_of_a_cycling_mask():
         np.testing.assert_array_equal(Pn, np.array(unrolled) * [2.0, 3.0])
 
 
-def _numpy_complementarity(A, f):
-    """The same primal-dual active-set rule as the package, in numpy with scipy's sparse
-    LU, iterated until the mask repeats."""
-    d = A.diagonal()
-    P = spl.spsolve(A.tocsc(), f)
-    mask = np.ones(len(f), bool)
-    for _ in range(500):
-        new = (P - (A @ P - f) / d) > 0
-        P = np.zeros(len(f))
-        idx = np.flatnonzero(new)
-        P[idx] = spl.spsolve(A[idx][:, idx].tocsc(), f[idx])
-        if np.array_equal(new, mask):
-            return P, new
-        mask = new
-    raise AssertionError("the numpy iteration did not settle")
-
-
 @pytest.mark.parametrize("kind", ["pocket", "offset-halves", "three-lobe"])
 @pytest.mark.parametrize("state", [(0.9, -50.0, (0.0, 0.0)), (0.6, 30.0, (-0.4, 0.1))])
-def test_settled_swift_stieber_film_is_the_discrete_complementarity_solution(kind, state):
+def test_settled_swift_stieber_film_is_the_discrete_complementarity_solution(kind, state,
+                                                                             complementarity):
     brg = rc.FiniteBearing(kind, cavitation="reynolds", grid=(48, 8), quadrature="edges", **KW)
     s = _state(*state)
     A, f = system_sx(brg.bore, brg.film_grid, brg.radius, brg.length, *s, faces=True)
-    A = sp.csr_matrix(np.array(ca.evalf(A)))
-    f = np.array(ca.evalf(f)).ravel()
-    P_ref, mask_ref = _numpy_complementarity(A, f)
+    P_ref, mask_ref = complementarity(np.array(ca.evalf(A)), np.array(ca.evalf(f)).ravel())
     active, _, state_fn = reynolds_functions(brg.bore, brg.film_grid, brg.radius, brg.length,
                                              brg.viscosity, 16, edges=True)
     P, P_faces, changes, _ = state_fn(*s)

@@ -8,8 +8,6 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
-import scipy.sparse as sps
-import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
 import rotorcas as rc
@@ -166,7 +164,7 @@ def test_raimondi_boyd_sommerfeld_number(ld):
         assert brg.lcp_status(eps * DELTA, 0.0, 0.0, 0.0, SPEED)[0] == 0
 
 
-def test_raimondi_boyd_attitude_with_their_film_start():
+def test_raimondi_boyd_attitude_with_their_film_start(complementarity):
     """With p = 0 imposed at the largest film thickness (Raimondi and Boyd's film start) the
     same discrete Swift-Stieber problem gives their attitude angle to 0.3 deg."""
     n, na = 144, 16
@@ -178,20 +176,8 @@ def test_raimondi_boyd_attitude_with_their_film_start():
         # journal direction with h_max (opposite the journal) on cell centre 66 (166.25 deg)
         gam = brg.film_grid.centres[66] - math.pi
         A, f = system(eps * DELTA * math.cos(gam), eps * DELTA * math.sin(gam), 0, 0, SPEED)
-        A, f = sps.csc_matrix(A.sparse()), f.full().ravel()
-        d = A.diagonal()
-        mask = np.ones(n * m)
-        P = spla.spsolve(A, f)
-        for _ in range(100):
-            new = (P - (A @ P - f) / d > 0).astype(float)
-            new[66 * m : 67 * m] = 0.0
-            if np.array_equal(new, mask):
-                break
-            mask = new
-            D = sps.diags(mask)
-            P = spla.spsolve(sps.csc_matrix(D @ A @ D + sps.diags(1 - mask)), mask * f)
-        else:
-            pytest.fail("active-set iteration did not settle")
+        P, _ = complementarity(A.sparse(), f.full().ravel(), zero=slice(66 * m, 67 * m),
+                               iterations=100)
         Pm = np.maximum(P.reshape(n, m), 0.0)
         w = np.array([4.0 if j % 2 else 2.0 for j in range(1, m + 1)])
         w[:-1] *= 2
