@@ -18,6 +18,7 @@ from .force_model import _INPUTS, FilmForceModel
 from .journal_bearing import JournalBearing
 from .reynolds import (
     FilmGrid,
+    ReynoldsFilm,
     film_grid,
     fits_grid,
     guembel_force_sx,
@@ -363,22 +364,34 @@ class FiniteBearing(JournalBearing):
         return film_grid(self.bore, n_theta, n_axial)
 
     @cached_property
-    def _reynolds(self) -> tuple[ca.Function, ca.Function, ca.Function]:
-        return reynolds_functions(self.bore, self.film_grid, self.radius, self.length,
-                                  self.viscosity, cast(int, self.lcp_iterations), self.supply,
-                                  self.quadrature == "edges")
-
-    @cached_property
-    def _reynolds_films(self) -> list[tuple[ca.Function, ca.Function, ca.Function]]:
+    def _reynolds_films(self) -> list[ReynoldsFilm]:
         """The Swift-Stieber films the force combines: the grid's, and for an extrapolated
-        film the one with half the axial intervals."""
-        if self.extrapolation != "richardson":
-            return [self._reynolds]
+        film the one with half the axial intervals, whose active set the grid's film starts
+        from (``nested``: 1-4 updates instead of 3-16 on 144 x 8, the same settled
+        result)."""
         g = self.film_grid
-        half = film_grid(self.bore, g.n_theta, g.n_axial // 2)
-        return [self._reynolds,
-                reynolds_functions(self.bore, half, self.radius, self.length, self.viscosity,
-                                   cast(int, self.lcp_iterations), self.supply, True)]
+        films = [(g, self.extrapolation == "richardson")]
+        if self.extrapolation == "richardson":
+            films.append((film_grid(self.bore, g.n_theta, g.n_axial // 2), False))
+        return [reynolds_functions(self.bore, grid, self.radius, self.length, self.viscosity,
+                                   cast(int, self.lcp_iterations), self.supply,
+                                   self.quadrature == "edges", nested)
+                for grid, nested in films]
+
+    def _reynolds_masks(self, y, z, ydot, zdot, speed) -> list:
+        """The active sets of :attr:`_reynolds_films` (SX, MX or numbers), each nested film
+        started from the next one's."""
+        masks: list = []
+        for film in reversed(self._reynolds_films):
+            masks.append(film.active(y, z, ydot, zdot, speed, *masks[-1:]))
+        return masks[::-1]
+
+    def _reynolds_states(self, y, z, ydot, zdot, speed) -> list:
+        """The ``state`` outputs ``(P, P_faces, changes, violation)`` of every film of
+        :attr:`_reynolds_films` at a state (numbers), the grid's first."""
+        starts = [*self._reynolds_masks(y, z, ydot, zdot, speed)[1:], None]
+        return [film.state(y, z, ydot, zdot, speed, *([] if start is None else [start]))
+                for film, start in zip(self._reynolds_films, starts, strict=True)]
 
     @cached_property
     def elrod_adams(self) -> ElrodAdamsFilm:
@@ -419,12 +432,13 @@ class FiniteBearing(JournalBearing):
     def _reynolds_force(self, y, z, ydot, zdot, speed):
         """The Swift-Stieber force, SX or MX (extrapolated along x if so chosen)."""
         forces = []
-        for active, force, _ in self._reynolds_films:
+        masks = self._reynolds_masks(y, z, ydot, zdot, speed)
+        for film, mask in zip(self._reynolds_films, masks, strict=True):
             # the active set enters through a comparison, which differentiation sees as a
             # constant: the iterations that found it are evaluated once and never
             # differentiated
-            mask = active(y, z, ydot, zdot, speed)
-            forces.append(force(y, z, ydot, zdot, speed, ca.if_else(mask > 0.5, 1.0, 0.0)))
+            forces.append(film.force(y, z, ydot, zdot, speed,
+                                     ca.if_else(mask > 0.5, 1.0, 0.0)))
         if len(forces) == 2:  # along x only: (4 F_h - F_2h) / 3 of the axial intervals
             return (4.0 * forces[0] - forces[1]) / 3.0
         return forces[0]
@@ -436,13 +450,18 @@ class FiniteBearing(JournalBearing):
         By reverse mode (two adjoint sweeps for the two force components; the forward mode
         that ``ca.jacobian`` picks sweeps the graph four times, 1.5 times the instructions
         for "gumbel"); the same derivative to round-off.  For "reynolds" on an MX graph of
-        the film functions (their active sets constant), where the sweeps run through the
-        sparse solves and the quadrature at once (0.6-0.9 times the time of the SX graph's
-        forward mode)."""
+        the film functions (their active sets constant); for "reynolds" each film's force
+        and Jacobian from one factorisation of its film equations (``force_jacobian`` of
+        :func:`~rotorcas.bearings.reynolds.reynolds_functions`)."""
         if self.cavitation == "reynolds":
             mx = [ca.MX.sym(n) for n in _INPUTS]
-            Fm = self._reynolds_force(*mx)
-            Jm = ca.jtimes(Fm, ca.vertcat(*mx[:4]), ca.MX.eye(2), True).T
+            masks = self._reynolds_masks(*mx)
+            pairs = [film.force_jacobian(*mx, ca.if_else(mask > 0.5, 1.0, 0.0))
+                     for film, mask in zip(self._reynolds_films, masks, strict=True)]
+            if len(pairs) == 2:  # along x only: (4 F_h - F_2h) / 3 of the axial intervals
+                Fm, Jm = ((4.0 * a - b) / 3.0 for a, b in zip(*pairs, strict=True))
+            else:
+                Fm, Jm = pairs[0]
             return ca.Function("film_jacobian", mx, [Fm, Jm], list(_INPUTS), ["F", "J"])
         syms, F = self._graph
         J = ca.jtimes(F, ca.vertcat(*syms[:4]), ca.SX.eye(2), True).T
@@ -482,14 +501,15 @@ class FiniteBearing(JournalBearing):
         if self.cavitation != "reynolds" or self.quadrature != "edges":
             return np.zeros(0, dtype=int), np.zeros((0, g.n_axial + 1))
         faces = np.array(step_faces(self.bore, g), dtype=int)
-        return faces, self._full_length(self._reynolds[2](y, z, ydot, zdot, speed)[1].full())
+        return faces, self._full_length(self._reynolds_states(y, z, ydot, zdot, speed)[0][1]
+                                        .full())
 
     def _pressure_half(self, y, z, ydot, zdot, speed) -> np.ndarray:
         if self.cavitation == "elrod-adams":
             film = self.elrod_adams
             return film.state(y, z, ydot, zdot, speed).pressure / film.pressure_scale
         if self.cavitation == "reynolds":
-            return self._reynolds[2](y, z, ydot, zdot, speed)[0].full()
+            return self._reynolds_states(y, z, ydot, zdot, speed)[0][0].full()
         syms = [ca.SX.sym(n) for n in ("y", "z", "ydot", "zdot", "speed")]
         P = guembel_pressure_sx(self.bore, self.film_grid, self.radius, self.length, syms[0],
                                 syms[1], syms[2], syms[3], syms[4], self.supply)
@@ -506,8 +526,8 @@ class FiniteBearing(JournalBearing):
             c_ea, v_ea = self._elrod_adams_functions[2](y, z, ydot, zdot, speed)
             return round(float(c_ea)), float(v_ea)
         changes, viol = 0, 0.0
-        for _, _, state in self._reynolds_films:  # an extrapolated film: both of its grids
-            _, _, c, v = state(y, z, ydot, zdot, speed)
+        # an extrapolated film: both of its grids
+        for _, _, c, v in self._reynolds_states(y, z, ydot, zdot, speed):
             changes, viol = changes + round(float(c)), max(viol, float(v))
         return changes, viol
 

@@ -77,11 +77,18 @@ skipped (:func:`rotorcas.bearings.active_set.until_settled`: the same result, bi
 the cost of the iterations needed).  For an M-matrix the iteration converges monotonically in a
 finite number of steps and then stays put, so the unrolled graph returns the exact discrete
 solution once enough iterations are unrolled (``FiniteBearing.lcp_status`` checks it).  The active
-set enters through comparisons, whose derivative is zero: CasADi differentiates the final
-linear solve at its fixed active set, which is the derivative of the discrete Swift-Stieber
-model wherever the active set does not change (everywhere but on a set of measure zero; the
-force itself is continuous there).  On a mesh the discrete solution satisfies ``p >= 0`` and,
-as the mesh is refined, ``dp/dn = 0`` at the rupture boundary (the obstacle-problem limit).
+set enters through comparisons, whose derivative is zero: the force is differentiated at its
+fixed active set, which is the derivative of the discrete Swift-Stieber model wherever the
+active set does not change (everywhere but on a set of measure zero; the force itself is
+continuous there).  That derivative is the implicit function's, given to CasADi as the force
+function's custom Jacobian: one factorisation solves for the pressures and for the adjoint
+of the force with three right-hand sides, where CasADi's own reverse mode through the solve
+factorised again and formed the adjoint of every entry of A (three times the time on
+144 x 8).  An extrapolated film (along x) starts its iteration from the active set of its
+partner on half the axial intervals, prolonged along x, in 1-4 updates instead of 3-16;
+the problem of an M-matrix has one solution, so the film is the same, bit for bit.  On a
+mesh the discrete solution satisfies ``p >= 0`` and, as the mesh is refined, ``dp/dn = 0``
+at the rupture boundary (the obstacle-problem limit).
 
 Where the Swift-Stieber film's discretisation error comes from (L/D 0.5, eps 0.3-0.9,
 observed orders against 768 cells around and grids doubling each way; the measurements of
@@ -129,6 +136,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -137,8 +145,9 @@ from ..errors import ModelError
 from .active_set import until_settled
 from .geometry import TWO_PI, Bore
 
-__all__ = ["FilmGrid", "face_fields", "film_grid", "fits_grid", "guembel_force_sx",
-           "guembel_pressure_sx", "reynolds_functions", "step_faces", "system_sx"]
+__all__ = ["FilmGrid", "ReynoldsFilm", "face_fields", "film_grid", "fits_grid",
+           "guembel_force_sx", "guembel_pressure_sx", "prolong_along_x", "reynolds_functions",
+           "step_faces", "system_sx"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -585,22 +594,54 @@ def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, yd
     return A, ca.vertcat(*f)
 
 
+class ReynoldsFilm(NamedTuple):
+    """The compiled functions of one Swift-Stieber film (:func:`reynolds_functions`)."""
+
+    active: ca.Function
+    force: ca.Function
+    state: ca.Function
+    force_jacobian: ca.Function
+
+
+def prolong_along_x(coarse, m: int):
+    """A film's active set (1 film, 0 cavitated) on ``m`` axial nodes per row (theta cell
+    or step face, ``m`` even) from that of the same film on half the axial intervals
+    (``m / 2`` nodes per row, the unknowns' order of :func:`system_sx`), MX or DM: the
+    coarse film's nodes are every second fine node; a fine node between two coarse ones is
+    in the film if either is, the one next to the end (``P = 0``) if its one neighbour is.
+    """
+    mc = m // 2
+    if m % 2 or mc < 1:
+        raise ModelError(f"prolong_along_x needs an even number of axial nodes, got {m}")
+    pick = np.zeros((m, mc))  # fine node 2 jc + 1 (0-based): coarse jc; 2 jc: coarse jc
+    left = np.zeros((m, mc))  # fine node 2 jc: coarse jc - 1 (coarse 0 next to the end)
+    for jc in range(mc):
+        pick[2 * jc + 1, jc] = pick[2 * jc, jc] = 1.0
+        left[2 * jc, max(jc - 1, 0)] = 1.0
+    rows = ca.reshape(coarse, mc, coarse.shape[0] // mc)  # column r: row r's nodes
+    fine = ca.fmax(ca.mtimes(ca.DM(pick), rows), ca.mtimes(ca.DM(left), rows))
+    return ca.reshape(fine, m * rows.shape[1], 1)
+
+
 def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
                        viscosity: float, iterations: int, supply: float = 0.0,
-                       edges: bool = False):
-    """``(active, force, state)`` MX functions of (y, z, ydot, zdot, speed) for Swift-Stieber
-    cavitation, never inlined (they are called inside SX graphs):
+                       edges: bool = False, nested: bool = False) -> ReynoldsFilm:
+    """The :class:`ReynoldsFilm` of a Swift-Stieber film: MX functions of (y, z, ydot, zdot,
+    speed), never inlined (they are called inside SX graphs):
 
     - ``active -> mask``: the film nodes (1) and cavitated ones (0) after ``iterations``
       active-set iterations from the Guembel set, declared constant to differentiation;
     - ``force(y, z, ydot, zdot, speed, mask) -> F`` (2x1, N): one sparse solve of the film
-      equations on that active set and the force; CasADi differentiates only this one;
+      equations on that active set and the force; CasADi differentiates only this one, by
+      its custom Jacobian (the implicit function's derivative, one factorisation);
     - ``state -> (P, P_faces, changes, violation)``: the nodal pressures (n_theta x
       n_axial/2, dimensionless), those on the step faces (``edges``: one row per face of
       :func:`step_faces`, else none), how many nodes the next iteration would switch, and
       the largest
       complementarity violation ``max(-min(P, 0), -min(A P - f, 0) on cavitated nodes)``
-      relative to max |f| (0 for the exact discrete solution).
+      relative to max |f| (0 for the exact discrete solution);
+    - ``force_jacobian(y, z, ydot, zdot, speed, mask) -> (F, J)``: the force and
+      ``J = dF/d(y, z, ydot, zdot)`` (2x4) from one factorisation.
 
     Splitting the iteration (``active``) from the final solve (``force``) keeps the
     derivatives at the cost of one solve: the iterations are not re-run for them.  The
@@ -611,6 +652,17 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     (:func:`system_sx` with ``faces``), so that the film may end on a step, and the force is
     the trapezoid rule on the cell centres and those faces (a groove edge at the groove's
     pressure) around the bore.
+
+    With ``nested`` (``grid.n_axial`` a multiple of 4), ``active`` and ``state`` take a sixth
+    input, ``start``: the mask of the same film on half the axial intervals (``active`` of
+    that film), from which the iteration starts, prolonged along x
+    (:func:`prolong_along_x`) and solved once, instead of from the Guembel set.  The film's
+    ends and rupture lines hardly move between the two grids, so the iteration settles in
+    1-4 updates instead of 3-16 (144 x 8, L/D 0.5, cylindrical, pocket, three-lobe,
+    elliptical and offset-halves bores, eps 0.3-0.9).  The complementarity problem of an
+    M-matrix has one solution, which the iteration reaches from any start (Hintermueller,
+    Ito and Kunisch 2003, monotonically from its second iterate), so a settled result is the
+    same, bit for bit, from either start.
     """
     names = ["y", "z", "ydot", "zdot", "speed"]
     sx = [ca.SX.sym(s) for s in names]
@@ -635,39 +687,98 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
         return ca.fmax(ca.if_else(P - (ca.mtimes(A, P) - f) / ca.diag(A) > 0, 1.0, 0.0),
                        groove)
 
+    if nested:  # from the active set of the film on half the axial intervals
+        start = ca.MX.sym("start", f0.shape[0] // 2)
+        mask0 = ca.fmax(prolong_along_x(start, m), groove)
+        P0, inputs = masked_solve(mask0), [*mx, start]
+    else:  # from the Guembel set: the full film's solve, every node in the film
+        start, mask0, P0, inputs = None, ones, ca.solve(A0, f0, "ldl"), mx
     # skipped once an update leaves the active set unchanged (the unrolled result, exactly)
     A_sym, f_sym = ca.MX.sym("A", A0.sparsity()), ca.MX.sym("f", f0.shape[0])
     P, mask = until_settled("finite_film_active_set", [A_sym, f_sym], [A0, f0],
                             lambda msk: masked_solve(msk, A_sym, f_sym),
-                            lambda P, _: next_mask(P, A_sym, f_sym),
-                            ca.solve(A0, f0, "ldl"), ones, iterations)
-    active = ca.Function("finite_film_active_set", mx, [ca.stop_diff(mask, 1)], names,
+                            lambda P, _: next_mask(P, A_sym, f_sym), P0, mask0, iterations)
+    in_names = [*names, "start"] if nested else names
+    active = ca.Function("finite_film_active_set", inputs, [ca.stop_diff(mask, 1)], in_names,
                          ["mask"], {"never_inline": True})
     msym = ca.MX.sym("mask", f0.shape[0])
-    Pf = masked_solve(msym)
     _, _, weights = _axial(grid.n_axial, length, radius, grid.dtheta)
     scale = radius * viscosity * radius**2 / bore.reference_clearance**2
-    if edges:
-        F = _trapezoid_force(Pf, bore, grid, on_faces, weights, scale, supply)
-    else:
-        # P >= 0 on a settled active set: the periodic trapezoid rule around, Simpson along x
-        wmat = ca.DM(np.outer(weights, np.ones(n)))
-        pos = ca.fmax(ca.reshape(Pf, m, n), 0.0) * wmat  # column i holds P[i, 1..m]
-        cos_c, sin_c = ca.DM(np.cos(grid.centres)), ca.DM(np.sin(grid.centres))
-        F = -scale * grid.dtheta * ca.vertcat(ca.sum1(ca.mtimes(pos, cos_c)),
-                                              ca.sum1(ca.mtimes(pos, sin_c)))
-    force = ca.Function("finite_film_reynolds", [*mx, msym], [F], [*names, "mask"], ["F"],
-                        {"never_inline": True})
+    W, F0 = _force_weights(bore, grid, on_faces, weights, scale, supply, edges, f0.shape[0])
+    custom, force_jacobian = _force_derivatives(sx, A_sx, f_sx, system, W, F0, names)
+    force = ca.Function("finite_film_reynolds", [*mx, msym],
+                        [ca.mtimes(W, masked_solve(msym)) + F0], [*names, "mask"], ["F"],
+                        {"never_inline": True, "jac_penalty": 0, "custom_jacobian": custom})
     lam = ca.mtimes(A0, P) - f0
     changes = ca.sum1(ca.fabs(next_mask(P) - mask))
     fs = ca.fmax(ca.mmax(ca.fabs(f0)), 1e-300)  # no source at all (the centre): no violation
     viol = ca.fmax(ca.mmax(ca.fmax(-P, 0.0)), ca.mmax(ca.fmax(-lam * (1.0 - mask), 0.0))) / fs
     nf = len(on_faces)
     faces = ca.reshape(P[n * m :], m, nf).T if nf else ca.MX(0, m)
-    state = ca.Function("finite_film_state", mx,
-                        [ca.reshape(P[: n * m], m, n).T, faces, changes, viol], names,
+    state = ca.Function("finite_film_state", inputs,
+                        [ca.reshape(P[: n * m], m, n).T, faces, changes, viol], in_names,
                         ["P", "P_faces", "changes", "violation"])
-    return active, force, state
+    return ReynoldsFilm(active, force, state, force_jacobian)
+
+
+def _force_weights(bore: Bore, g: FilmGrid, on_faces: list[int], weights, scale: float,
+                   supply: float, edges: bool, size: int) -> tuple[ca.DM, ca.DM]:
+    """``(W, F0)``: the Swift-Stieber film's force is ``W P + F0`` (N) of the unknowns ``P``
+    (the cells' and, with ``edges``, the step faces' pressures; ``F0`` the groove edges'
+    share at the groove's pressure, with ``edges``): the trapezoid rule around the bore
+    (:func:`_trapezoid_force`, or the cell centres' periodic one) and Simpson's rule along
+    x, linear in P (``P >= 0`` on a settled active set, ``P = 0`` exactly on the cavitated
+    nodes)."""
+    P = ca.MX.sym("P", size)
+    if edges:
+        F = _trapezoid_force(P, bore, g, on_faces, weights, scale, supply)
+    else:
+        n, m = g.n_theta, g.n_axial // 2
+        wmat = ca.DM(np.outer(weights, np.ones(n)))
+        cells = ca.reshape(P, m, n) * wmat  # column i holds P[i, 1..m]
+        cos_c, sin_c = ca.DM(np.cos(g.centres)), ca.DM(np.sin(g.centres))
+        F = -scale * g.dtheta * ca.vertcat(ca.sum1(ca.mtimes(cells, cos_c)),
+                                           ca.sum1(ca.mtimes(cells, sin_c)))
+    affine = ca.Function("film_force_weights", [P], [ca.jacobian(F, P), F])
+    W, F0 = affine(ca.DM.zeros(size))
+    return ca.DM(W), ca.DM(F0)
+
+
+def _force_derivatives(sx: list[ca.SX], A_sx: ca.SX, f_sx: ca.SX, system: ca.Function,
+                       W: ca.DM, F0: ca.DM, names: list[str]) -> tuple[ca.Function, ca.Function]:
+    """``(custom_jacobian, force_jacobian)`` of the Swift-Stieber force ``F = W P + F0``
+    (``P`` the film's solve on a fixed active set): the first the force function's
+    ``custom_jacobian``, so that every derivative CasADi takes of it (forward, reverse,
+    Hessians through this graph of its own) costs one factorisation; the second
+    ``(y, z, ydot, zdot, speed, mask) -> (F, J)``, ``J = dF/d(y, z, ydot, zdot)``, force and
+    Jacobian from that one factorisation.
+
+    On the active set (``D = diag(mask)``) the film equations read ``A~ P = D f``,
+    ``A~ = D A D + (I - D)``, with ``D P = P``; at fixed ``P`` the residual ``r = f - A P``
+    moves by ``dr`` with the state, so ``A~ dP = D dr`` and ``dF = W dP = (D lam)^T dr`` with
+    ``lam = A~^-1 W^T`` (A~ symmetric): ``P`` and ``lam`` from one solve with three
+    right-hand sides, then ``dr^T (D lam)`` by reverse mode of the residual (SX).  The same
+    derivative, to round-off, as CasADi's reverse mode through the solve, which factorises
+    ``A~`` again and forms the adjoint of every entry of A (three times the time on 144 x 8,
+    issue 25)."""
+    n, nf = f_sx.shape[0], W.shape[0]
+    P_sx, seeds = ca.SX.sym("P", n), ca.SX.sym("seeds", n, nf)
+    residual = f_sx - ca.mtimes(A_sx, P_sx)
+    vjp = ca.Function("film_residual_vjp", [*sx, P_sx, seeds],
+                      [ca.jtimes(residual, ca.vertcat(*sx), seeds, True)])
+    mx = [ca.MX.sym(s) for s in names]
+    mask, out = ca.MX.sym("mask", n), ca.MX.sym("out_F", nf)
+    A, f = system(*mx)
+    D = ca.diag(mask)
+    tilde = ca.mtimes(D, ca.mtimes(A, D)) + ca.diag(ca.DM.ones(n) - mask)
+    sol = ca.solve(tilde, ca.horzcat(mask * f, W.T), "ldl")
+    dF = vjp(*mx, sol[:, 0], ca.mtimes(D, sol[:, 1:])).T  # dF/d(y, z, ydot, zdot, speed)
+    custom = ca.Function("jac_finite_film_reynolds", [*mx, mask, out],
+                         [dF[:, k] for k in range(len(names))] + [ca.MX(nf, n)],
+                         [*names, "mask", "out_F"], [f"jac_F_{s}" for s in [*names, "mask"]])
+    both = ca.Function("finite_film_reynolds_jacobian", [*mx, mask],
+                       [ca.mtimes(W, sol[:, 0]) + F0, dF[:, :4]], [*names, "mask"], ["F", "J"])
+    return custom, both
 
 
 def _trapezoid_force(P, bore: Bore, g: FilmGrid, on_faces: list[int], weights, scale: float,
@@ -692,5 +803,5 @@ def _trapezoid_force(P, bore: Bore, g: FilmGrid, on_faces: list[int], weights, s
     L = np.asarray(lengths)
     w = 0.5 * (L + np.roll(L, 1))  # node k's share of its two segments
     normals = np.vstack([np.cos(angles), np.sin(angles)]) * w
-    along = ca.mtimes(ca.DM(weights).T, ca.fmax(ca.horzcat(*columns), 0.0))  # (1, nodes)
+    along = ca.mtimes(ca.DM(weights).T, ca.horzcat(*columns))  # (1, nodes)
     return -scale * ca.mtimes(ca.DM(normals), along.T)

@@ -104,8 +104,8 @@ def test_settled_swift_stieber_film_is_the_discrete_complementarity_solution(kin
     s = _state(*state)
     A, f = system_sx(brg.bore, brg.film_grid, brg.radius, brg.length, *s, faces=True)
     P_ref, mask_ref = complementarity(np.array(ca.evalf(A)), np.array(ca.evalf(f)).ravel())
-    active, _, state_fn = reynolds_functions(brg.bore, brg.film_grid, brg.radius, brg.length,
-                                             brg.viscosity, 16, edges=True)
+    active, _, state_fn, _ = reynolds_functions(brg.bore, brg.film_grid, brg.radius,
+                                                brg.length, brg.viscosity, 16, edges=True)
     P, P_faces, changes, _ = state_fn(*s)
     P = np.concatenate([np.asarray(P).ravel(), np.asarray(P_faces).ravel()])
     assert float(changes) == 0
