@@ -89,13 +89,16 @@ def costs() -> None:
     cases.append(("gumbel (72, 16), the former default",
                   rc.FiniteBearing("cylindrical", grid=(72, 16), **KW)))
     edge = dict(quadrature="edges", extrapolation="richardson")
-    for grid, extra in [((72, 8), edge), (None, {}), ((48, 8), {}), ((72, 16), {})]:
-        name = {None: "default (48, 8) edges", (72, 8): "edge film (72, 8) x-richardson",
-                (48, 8): "(48, 8) cells only"}.get(grid, str(grid))
+    for grid, extra in [(None, {}), ((72, 8), edge), ((48, 8), {"quadrature": "edges"}),
+                        ((48, 8), {}), ((72, 16), {})]:
+        name = {None: "default (144, 8) x-richardson edges",
+                (72, 8): "edge film (72, 8) x-richardson",
+                (48, 8): "(48, 8) edges, the former default" if extra
+                else "(48, 8) cells only"}.get(grid, str(grid))
         cases.append((f"reynolds {name}", rc.FiniteBearing("cylindrical", grid=grid,
                                                            cavitation="reynolds", **extra,
                                                            **KW)))
-    for base in (cases[1][1], cases[4][1]):
+    for base in (cases[1][1], cases[4][1]):  # the gumbel default, the former default
         table = rc.bearings.TabulatedBearing(base)
         cases.append((f"tabulated {base.grid} (err {table.interpolation_error():.1e})", table))
     rows = []
@@ -146,16 +149,18 @@ def _states():
     return [(e, d) for e in EPS for d in DIRS]
 
 
-# the Swift-Stieber reference: the edge film on 3x the default's cells each way (216 x 24),
-# extrapolated along x with 216 x 12 (regular order 2 there); around the bore its error is
-# second order but irregular, so no Richardson step: the same film on 108 x 12 (with 108 x 6)
-# is printed as a check (the reference's own error is about a quarter of that difference)
-SS_REF, SS_CHECK = (216, 24), (108, 12)
+# the Swift-Stieber reference: the edge film on 432 x 24 (9x the default's cells around and
+# 3x along x), extrapolated along x with 432 x 12 (regular order 2 there); around the bore
+# its error is second order but irregular, so no Richardson step: the same film on 216 x 24
+# is printed as a check (where the order is 2 the reference's own error is about a third of
+# that difference).  The former reference, 216 x 24, was 0.15-0.19 % off next to the steps
+# and grooves, in the direction of the coarser films' errors, which it understated.
+SS_REF, SS_CHECK = (432, 24), (216, 24)
 
 
 def _swift_references(kind, states) -> dict:
     ss = dict(cavitation="reynolds", quadrature="edges", extrapolation="richardson",
-              lcp_iterations=40)  # force() raises if 40 do not settle the active set
+              lcp_iterations=150)  # force() raises if 150 do not settle the active set
     return {"reynolds_ref": _forces_checked(bearing(kind, grid=SS_REF, **ss), states),
             "reynolds_check": _forces_checked(bearing(kind, grid=SS_CHECK, **ss), states)}
 
@@ -174,7 +179,8 @@ def references(refresh: bool) -> dict:
         data = json.loads(CACHE.read_text())
         if data.get("states") == [list(s) for s in _states()] and data.get("ld") == LD:
             out = data["forces"]
-            if any("reynolds_ref" not in out[k] for k in KINDS):
+            if (data.get("reynolds_grids") != [list(SS_REF), list(SS_CHECK)]
+                    or any("reynolds_ref" not in out[k] for k in KINDS)):
                 for kind in KINDS:
                     out[kind].pop("reynolds", None)
                     out[kind].pop("reynolds_4x", None)
@@ -182,6 +188,7 @@ def references(refresh: bool) -> dict:
                     print(f"  Swift-Stieber references: {kind} done", file=sys.stderr,
                           flush=True)
                 CACHE.write_text(json.dumps({"ld": LD, "states": [list(s) for s in _states()],
+                                             "reynolds_grids": [list(SS_REF), list(SS_CHECK)],
                                              "forces": out}, indent=1) + "\n")
             return out
     out = {}
@@ -193,6 +200,7 @@ def references(refresh: bool) -> dict:
                      **_swift_references(kind, states)}
         print(f"  references: {kind} done", file=sys.stderr, flush=True)
     CACHE.write_text(json.dumps({"ld": LD, "states": [list(s) for s in _states()],
+                                 "reynolds_grids": [list(SS_REF), list(SS_CHECK)],
                                  "forces": out}, indent=1) + "\n")
     return out
 
@@ -215,23 +223,25 @@ def accuracy(refresh: bool) -> None:
           f"converged film\n(load %, attitude deg; at -50 deg and the worst of -90..90 deg; "
           f"goals: <= {GOAL_US:.0f} us, <= {GOAL_LOAD} %, <= {GOAL_DEG} deg; table <= "
           f"{GOAL_TABLE_US:.0f} us)")
-    print(f"{'bore':18s} {'model':30s} {'F+J us':>7s} {'kinstr':>6s} "
+    print(f"{'bore':18s} {'model':34s} {'F+J us':>7s} {'kinstr':>6s} "
           + " ".join(f"{'eps ' + str(e) + ' -50/worst':>27s}" for e in EPS) + "  goal")
     states = _states()
     for kind in KINDS:
+        coarse = (54 if kind == "axial-groove" else 48, 8)
         models = [("gumbel default", bearing(kind), "gumbel"),
                   ("gumbel former default", bearing(kind, grid=(72, 16)), "gumbel"),
+                  ("reynolds default", bearing(kind, cavitation="reynolds"), "reynolds_ref"),
+                  ("reynolds", bearing(kind, grid=(216, 8), cavitation="reynolds",
+                                       quadrature="edges", extrapolation="richardson"),
+                   "reynolds_ref"),
                   ("reynolds edge film", bearing(kind, grid=(72, 8), cavitation="reynolds",
                                                  quadrature="edges",
                                                  extrapolation="richardson"), "reynolds_ref"),
-                  ("reynolds fine edge film", bearing(kind, grid=(144, 8), cavitation="reynolds",
-                                                      quadrature="edges",
-                                                      extrapolation="richardson"),
+                  ("reynolds former default", bearing(kind, cavitation="reynolds",
+                                                      quadrature="edges", grid=coarse),
                    "reynolds_ref"),
-                  ("reynolds default", bearing(kind, cavitation="reynolds"), "reynolds_ref"),
-                  ("reynolds cells only", bearing(kind, cavitation="reynolds",
-                                                  grid=(54 if kind == "axial-groove" else 48,
-                                                        8)), "reynolds_ref")]
+                  ("reynolds cells only", bearing(kind, cavitation="reynolds", grid=coarse),
+                   "reynolds_ref")]
         if kind == "cylindrical":
             models.append(("tabulated default",
                            rc.bearings.TabulatedBearing(models[0][1]), "gumbel"))
@@ -254,7 +264,7 @@ def accuracy(refresh: bool) -> None:
             ok = us <= limit and worst[0] <= GOAL_LOAD and worst[1] <= GOAL_DEG
             plain_sx = isinstance(brg, rc.FiniteBearing) and brg.cavitation == "gumbel"
             kinstr = f"{fj.n_instructions() / 1e3:6.0f}" if plain_sx else "     -"
-            print(f"{kind:18s} {name:30s} {us:7.0f} {kinstr} "
+            print(f"{kind:18s} {name:34s} {us:7.0f} {kinstr} "
                   + " ".join(f"{c:>27s}" for c in cells)
                   + ("  met" if ok else "  not met"), flush=True)
         # the Swift-Stieber reference against the film on half its cells each way

@@ -38,14 +38,19 @@ OUT = Path(__file__).resolve().parent / "output"
 
 
 def rotor(cavitation: str = "elrod-adams") -> rc.Rotor:
-    """The disk between the one-groove film bearing (x = 0) and a spring (x = 0.4 m)."""
+    """The disk between the one-groove film bearing (x = 0) and a spring (x = 0.4 m).
+
+    Both films on one grid, the Elrod-Adams default 54 x 8 (the Swift-Stieber default is
+    finer, 144 x 8 extrapolated along x), Swift-Stieber's with its groove-edge nodes
+    (``quadrature="edges"``), so that the figure compares the cavitation models alone."""
+    film = {"grid": (54, 8), **({"quadrature": "edges"} if cavitation == "reynolds" else {})}
     r = rc.Rotor()
     r.shaft(np.linspace(0, 0.4, 5), diameter=0.02)
     r.disk(0.2, mass=20.0, Ip=0.02, Id=0.01)
     r.bearing(0.0, rc.FiniteBearing("axial-groove", length=0.01, diameter=0.02,
                                     clearance=CLEARANCE, viscosity=0.03, grooves=1,
                                     groove_width=np.radians(20), groove_start=np.pi / 2,
-                                    supply_pressure=1e5, cavitation=cavitation))
+                                    supply_pressure=1e5, cavitation=cavitation, **film))
     r.spring(0.4, kyy=2e7, kzz=2e7, cyy=2000, czz=2000)
     r.unbalance(0.2, me=4e-4)
     return r

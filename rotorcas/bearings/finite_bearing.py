@@ -33,19 +33,19 @@ __all__ = ["CAVITATION", "EXTRAPOLATION", "QUADRATURE", "FiniteBearing", "GridEr
 CAVITATION = ("gumbel", "reynolds", "elrod-adams")
 EXTRAPOLATION = ("none", "richardson")
 QUADRATURE = ("centres", "edges")
-_DEFAULT_GRID = {"gumbel": (120, 12), "reynolds": (48, 8), "elrod-adams": (48, 8)}
+_DEFAULT_GRID = {"gumbel": (120, 12), "reynolds": (144, 8), "elrod-adams": (48, 8)}
 # extrapolation and quadrature of the default film (a given grid: "none" and "centres"): for
 # "gumbel" 120 x 12 extrapolated with 60 x 6, the face pressures at steps and
 # groove edges in the force, meets 0.2 % in load and 0.1 deg in attitude up to eps 0.9 on
 # every bore at 0.7-1.0 times the cost of the former default, plain 72 x 16
 # (benchmarks/bench_finite.py prints both)
 _DEFAULT_FILM = {"gumbel": {"extrapolation": "richardson", "quadrature": "edges"},
-                 "reynolds": {"extrapolation": "none", "quadrature": "edges"}}
-# "reynolds": the plain 48 x 8 with the step faces' pressures as unknowns and nodes of the
-# force ("edges"), at about the cells-only film's cost and 2.1-2.8 times closer to the
-# converged film next to the steps and grooves, the same on the smooth bores; the edge film
-# (72 x 8 extrapolated along x with 72 x 4) is 1.5-7 times closer again at 2.3 times the
-# cost and is an option (benchmarks/bench_finite.py)
+                 "reynolds": {"extrapolation": "richardson", "quadrature": "edges"}}
+# "reynolds": 144 x 8 with the step faces' pressures as unknowns and nodes of the force
+# ("edges"), extrapolated along x with 144 x 4 (whose active set starts the fine film's
+# iteration): 0.2 % and 0.1 deg up to eps 0.9 on the smooth bores within 1 ms, 6-7 times
+# closer next to steps and grooves than the former default, the plain 48 x 8 with the
+# same faces, at about 4 times its cost (benchmarks/bench_finite.py)
 
 
 @dataclass(frozen=True)
@@ -118,10 +118,10 @@ class FiniteBearing(JournalBearing):
         intervals along the full length (even, >= 2; the mid-plane symmetry halves the work).
         Default for "gumbel": (120, 12) extrapolated with (60, 6) and the edge quadrature
         (``extrapolation`` and ``quadrature`` default to "richardson" and "edges" without a
-        grid, to "none" and "centres" with one); for "reynolds" (48, 8) with the edge
-        quadrature, not extrapolated; for "elrod-adams" the plain (48, 8); for an
-        axial-groove bore n_theta moves up to the next value that fits its grooves, and its
-        half for an extrapolated "gumbel" film ((144, 12) and (54, 8) for
+        grid, to "none" and "centres" with one); for "reynolds" (144, 8) with the edge
+        quadrature, extrapolated along x with (144, 4); for "elrod-adams" the plain (48, 8);
+        for an axial-groove bore n_theta moves up to the next value that fits its grooves,
+        and its half for an extrapolated "gumbel" film ((144, 12), (144, 8) and (54, 8) for
         the default grooves).  The scheme is second order (observed 2.0 on smooth bores;
         near steps and grooves with ``quadrature="edges"``).  Errors against the converged
         film (L/D 0.25, 0.5 and 1, journal directions -90 to 90 deg by 15, the worst): the
@@ -230,14 +230,15 @@ class FiniteBearing(JournalBearing):
     >>> tag = rc.FiniteBearing("axial-groove", length=0.010, diameter=0.020, clearance=30e-6,
     ...                        viscosity=0.03, cavitation="reynolds", supply_pressure=1e5)
     >>> tag.grid, round(float(np.degrees(tag.groove_width)), 6)   # 20-deg grooves at 0, 180
-    ((54, 8), 20.0)
+    ((144, 8), 20.0)
     """
 
     grid: tuple[int, int] | None = param(
         None, kind=LIST, help="[n_theta, n_axial]: cells around the bore, even intervals along "
                               "it (default [120, 12] for gumbel, extrapolated with its half and "
-                              "the edge quadrature; [48, 8] for reynolds, with the edge "
-                              "quadrature, and elrod-adams)")
+                              "the edge quadrature; [144, 8] for reynolds, extrapolated "
+                              "along x with [144, 4], with the edge quadrature; [48, 8] for "
+                              "elrod-adams)")
     cavitation: str = param("gumbel", kind=STR, help="gumbel (the full film clipped at p = 0), "
                                                      "reynolds (Swift-Stieber) or elrod-adams "
                                                      "(mass-conserving)")
@@ -252,7 +253,8 @@ class FiniteBearing(JournalBearing):
     extrapolation: str | None = param(
         None, kind=STR, help="none, or richardson: (4 F_h - F_2h) / 3 with a grid of half "
                              "the cells (reynolds: half the axial intervals; default: "
-                             "richardson on the default grid, none on a given one)")
+                             "richardson on the gumbel and reynolds default grids, none on "
+                             "a given one)")
     quadrature: str | None = param(
         None, kind=STR, help="centres (the force from the cell-centre pressures) or edges "
                              "(and the face pressures at steps and groove edges; reynolds: "

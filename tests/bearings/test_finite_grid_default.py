@@ -65,7 +65,8 @@ def test_the_defaults_and_the_quadrature_option():
     given = bearing("pocket", 0.5, (120, 12))
     assert (given.extrapolation, given.quadrature) == ("none", "centres")
     swift = bearing("pocket", 0.5, cavitation="reynolds")
-    assert (swift.grid, swift.extrapolation, swift.quadrature) == ((48, 8), "none", "edges")
+    assert (swift.grid, swift.extrapolation, swift.quadrature) == ((144, 8), "richardson",
+                                                                  "edges")
     edge = bearing("pocket", 0.5, (72, 8), cavitation="reynolds", quadrature="edges",
                    extrapolation="richardson")
     assert (edge.extrapolation, edge.quadrature) == ("richardson", "edges")

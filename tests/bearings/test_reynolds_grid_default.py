@@ -8,7 +8,9 @@ pressures (``quadrature="edges"``, the default film since issue 25) make it seco
 force continuous where the film's end moves onto or off a step (the former one-sided flux,
 switched by the far cell's state, jumped there by up to 3.5 % of the load); around the bore
 the error of the discrete obstacle problem is second order but irregular (the film's ends fall
-anywhere among the cells), so it is not extrapolated, and the issue's 0.2 % is not met.
+anywhere among the cells), so it is not extrapolated: the default film, 144 x 8 extrapolated
+along x, meets the issue's 0.2 % on the smooth bores and errs by 0.4-0.5 % next to steps and
+grooves (``benchmarks/bench_finite.py``).
 """
 
 from __future__ import annotations
@@ -126,30 +128,36 @@ def test_the_axial_error_is_regular_second_order():
     assert 1.7 < orders(forces)[0] < 2.3
 
 
-def test_the_default_and_the_edge_film_against_the_extrapolated_fine_film():
-    """The default film (48 x 8 with the step faces) and the edge film option (72 x 8 with
-    72 x 4 along x) against the same film on 216 x 24 (with 216 x 12), on the cylindrical
-    bore at eps 0.9 and the pocket at eps 0.3 with the journal towards it (where the
-    cells-only film errs most).  Error model, around the bore second order (its coefficient
-    irregular): the reference's own error is a third of the difference ``d`` from the film
-    on 108 x 12 and a film on n cells around errs by about ``(108 / n)^2 4/3 d`` (3 d at 72,
-    6.75 d at 48); asserted within twice that, with the reference's third.  Next to the
-    pocket the default is at least twice as close as the cells-only 48 x 8, whose step error
-    is first order (measured 3.7 times), the edge film four times (measured 15)."""
-    ss = dict(extrapolation="richardson", lcp_iterations=40, **EDGES)
+def test_the_default_and_the_coarser_films_against_the_extrapolated_fine_film():
+    """The default film (144 x 8 with 144 x 4 along x and the step faces), the former
+    default (48 x 8 with the step faces) and the edge film option (72 x 8 with 72 x 4)
+    against the same film on 288 x 24 (with 288 x 12), on the cylindrical bore at eps 0.9
+    and the pocket at eps 0.3 with the journal towards it (where the cells-only film errs
+    most).  Error model: around the bore second order (its coefficient irregular), so the
+    reference's own error is a third of the difference ``d`` from the film on 144 x 24 and
+    a film on n cells around errs by about ``(144 / n)^2 4/3 d``; along x the 8 / 4 pair
+    leaves a residual ``a``, the default's difference from the film on 144 x 24 (0.018-0.032 %
+    measured).  Asserted within twice the sum, with the reference's third.  Next to the
+    pocket the former default is at least twice as close as the cells-only 48 x 8, whose
+    step error is first order (measured 3.7 times), the edge film four times (measured 15)
+    and the default twenty times (measured 90)."""
+    ss = dict(extrapolation="richardson", lcp_iterations=150, **EDGES)
     for kind, state in (("cylindrical", at(0.9, -50.0)), ("pocket", at(0.3, 90.0))):
-        ref = bearing(kind, (216, 24), **ss).force(*state)
-        check = bearing(kind, (108, 12), **ss).force(*state)
+        ref = bearing(kind, (288, 24), **ss).force(*state)
+        check = bearing(kind, (144, 24), **ss).force(*state)
         d = np.linalg.norm(check - ref) / np.linalg.norm(ref)
         default = bearing(kind)
-        assert (default.grid, default.extrapolation, default.quadrature) == ((48, 8), "none",
-                                                                             "edges")
+        assert (default.grid, default.extrapolation, default.quadrature) == (
+            (144, 8), "richardson", "edges")
+        a = load_attitude(default.force(*state), check)[0]  # 8 / 4 against 24 / 12 along x
         edge = bearing(kind, (72, 8), extrapolation="richardson", **EDGES)
-        errors = {48: load_attitude(default.force(*state), ref)[0],
+        errors = {144: load_attitude(default.force(*state), ref)[0],
+                  48: load_attitude(bearing(kind, (48, 8), **EDGES).force(*state), ref)[0],
                   72: load_attitude(edge.force(*state), ref)[0]}
         cells_only, _ = load_attitude(bearing(kind, (48, 8)).force(*state), ref)
         for n, err in errors.items():
-            assert err < 2.0 * ((108 / n) ** 2 * 4.0 / 3.0 + 1.0 / 3.0) * d
+            assert err < 2.0 * (((144 / n) ** 2 * 4.0 / 3.0 + 1.0 / 3.0) * d + a)
         if kind == "pocket":
             assert errors[48] < 0.5 * cells_only
             assert errors[72] < 0.25 * cells_only
+            assert errors[144] < 0.05 * cells_only
