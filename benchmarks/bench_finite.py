@@ -9,10 +9,11 @@ integrator pays), with the ratio to the short bearing (cylindrical, L/D = 1).
 
 Part 2 (issue 25, item 5): for every bore (cylindrical, pocket, three-lobe, three-lobe-
 offset, elliptical, offset-halves, axial-groove fed at 0.1 MPa), L/D = 0.5, and every model
-(the "gumbel" default, the previous "gumbel" default, plain 72 x 16, the "reynolds" edge
-film, 72 x 8 extrapolated along x with 72 x 4, the same on 144 x 8, the "reynolds"
-default, 48 x 8 (54 x 8 grooved) with the step faces' pressures as unknowns, the same grid
-cells only (the former default), and, cylindrical bore only, the table of the gumbel
+(the "gumbel" default, the previous "gumbel" default, plain 72 x 16, the "reynolds"
+default, 144 x 8 with the step faces' pressures as unknowns, extrapolated along x with
+144 x 4, the same on 216 x 8, the edge film, 72 x 8 with 72 x 4, the former default,
+48 x 8 (54 x 8 grooved) with the step faces, the same grid cells only, and, cylindrical
+bore only, the table of the gumbel
 default), at eps =
 0.3, 0.6, 0.9: force + Jacobian time per call (the minimum over repeats: the machine is
 shared) and the error of the load (magnitude, %) and of the attitude (deg), at the journal
@@ -23,11 +24,11 @@ part of the cost, where the time of a shared machine is not):
 - Guembel: the plain scheme on 4x and 16x the default grid's cells (twice and four times
   each way, 240 x 24 and 480 x 48; 288 x 24 and 576 x 48 for the grooved bore),
   Richardson-extrapolated, ``(4 F_16x - F_4x) / 3``;
-- Swift-Stieber: the edge film on 9x its cells (216 x 24), extrapolated along x with
-  216 x 12 (regular order 2 there), and no Richardson step around the bore, where the error
-  is second order but irregular (the film's ends fall anywhere among the cells); its
-  difference from the same film on 108 x 12 is printed as a check (about three times the
-  reference's own error where the order is 2).
+- Swift-Stieber: the same film on 432 x 24, extrapolated along x with 432 x 12 (regular
+  order 2 there), and no Richardson step around the bore, where the error is second order
+  but irregular (the film's ends fall anywhere among the cells); its difference from the
+  same film on 216 x 24 is printed as a check (about three times the reference's own error
+  where the order is 2).
 
 The goals side by side: every bore's default within 1 ms for force + Jacobian and within
 0.2 % in load and 0.1 deg in attitude; the table within 50 us.  The references take about
@@ -43,18 +44,19 @@ and up to 0.8 deg (pocket, offset-halves, grooves at eps 0.9), 270-520 us; the d
 the extrapolated 120 x 12 with edge nodes (144 x 12 grooved), within 0.08 % and 0.035 deg on
 every bore at every eps and direction, 480-790 us (240 thousand instructions against 156
 for the plain 72 x 16, 293 for it before its kernels were made leaner); the table 38-40 us and
-within 0.003 %.  The "reynolds" films (their references re-made with the step faces'
-pressures as unknowns, which put the offset lobes' reference within 0.25 % of 108 x 12, 1.3 %
-before), worst over the directions: the default 48 x 8 0.34 % / 0.1 deg (cylindrical),
-2.3-2.4 % / 0.45 deg (lobed, elliptical), 2.5-3.3 % / 0.55-0.95 deg (pocket, offset-halves,
-grooves), 290-350 us (400-430 before the active-set iteration stopped once settled); the
-cells-only 48 x 8 the same on the smooth bores and 5.0 % (offset lobes), 6.8 % (pocket),
-7.0 % (grooves) and 9.0 % (offset-halves), 290-330 us; the edge film 72 x 8 0.05 % / 0.05
-deg (cylindrical: the goal met), 0.76-0.79 % and 1.5-1.9 % at 660-810 us (960-1340 before;
-within 0.2 % / 0.1 deg at eps 0.3 and 0.6 but on the pocket, offset-halves and grooves at
-eps 0.6); the same on 144 x 8 (the "fine edge film") 0.03 %, 0.10-0.11 % and 0.26-0.28 %,
-within 0.07 deg, at 1.8-2.3 ms; the references move 0.15 % (cylindrical), 0.23-0.25 %
-(lobed, elliptical) and 0.58-0.75 % (pocket, offset-halves, grooves) from 108 x 12.
+within 0.003 %.  The "reynolds" films against 432 x 24 (whose difference from 216 x 24 is
+0.01-0.04 % on the smooth bores and 0.15-0.19 % next to steps and grooves; 216 x 24, the
+former reference, understated the films' errors there by about as much), worst over the
+directions: the default, 144 x 8 extrapolated along x, 0.04 % / 0.006 deg (cylindrical),
+0.12-0.13 % / 0.035 deg (lobed, elliptical), the goal met, and 0.41-0.46 % / 0.07-0.09 deg
+(pocket, offset-halves, grooves, at eps 0.9; 0.11 % up to eps 0.6), at 670-850 us (1.8-2.3
+ms before its Jacobian came from the implicit function and its iteration from the half
+grid's active set); 216 x 8 extrapolated 0.014-0.096 % on the smooth bores and 0.17-0.20 %
+next to steps and grooves at 1.1-1.6 ms; the edge film 72 x 8 0.04 %, 0.77-0.80 % and
+1.6-2.1 % at 280-400 us (660-810 before); the former default 48 x 8 with the step faces
+0.33 % / 0.1 deg, 2.3-2.4 % / 0.36-0.42 deg and 2.6-3.3 % / 0.53-1.0 deg at 190-220 us
+(290-350 before); the cells-only 48 x 8 the same on the smooth bores and 5.1 % (offset
+lobes), 6.9 % (pocket), 7.2 % (grooves) and 9.2 % (offset-halves).
 
 Run: ``PYTHONPATH=. python benchmarks/bench_finite.py [--refresh]``
 """

@@ -134,23 +134,20 @@ class FiniteBearing(JournalBearing):
         1.7-5.5 % and 0.85 deg on the pocket, offset-halves and grooved bores
         (``benchmarks/bench_finite.py``, ``benchmarks/bench_finite_grids.py``).  For
         "reynolds" (L/D 0.5, journal directions -90 to 90 deg by 15, eps 0.3-0.9, against
-        the edge film on 216 x 24 extrapolated along x, itself within 0.15-0.75 %): the
-        default (48, 8) with the step faces (``quadrature="edges"``) within 0.34 % and 0.1
-        deg on the cylindrical bore, 2.3-2.4 % and 0.45 deg on the lobed and elliptical
-        ones, 2.5-3.3 % and 0.55-0.95 deg on the pocket, offset-halves and grooved bores,
-        at 290-350 us for force + Jacobian (the cells-only (48, 8), the former default:
-        the same on the smooth bores, 5-9 % and 1.1-2.1 deg next to steps and grooves);
-        the edge film, ``grid=(72, 8), quadrature="edges", extrapolation="richardson"``
-        (along x, with (72, 4)), within 0.2 % and 0.1 deg on most bores up to eps 0.6,
-        0.05 % and 0.05 deg on the cylindrical bore at eps 0.9 (the issue's goal, 0.2 % and
-        0.1 deg at 1 ms up to eps 0.9, met there), 0.76-0.79 % and 0.12 deg on the lobed
-        and elliptical bores and 1.5-1.9 % and 0.5 deg next to steps and grooves at eps
-        0.9, at 0.66-0.81 ms; on ``grid=(144, 8)`` likewise within 0.03 % on the
-        cylindrical bore, 0.10-0.11 % on the lobed and elliptical ones and 0.26-0.28 % next
-        to steps and grooves (0.07 deg), about the reference's own uncertainty there, at
-        1.8-2.3 ms.  Around the bore the Swift-Stieber error is second order but irregular
-        (the film's ends fall anywhere among the cells; :mod:`rotorcas.bearings.reynolds`),
-        so the goal needs cells, not a Richardson step.
+        the same film on 432 x 24, itself within 0.01-0.19 % of 216 x 24): the default
+        (144, 8) extrapolated along x within 0.04 % and 0.006 deg on the cylindrical bore
+        and 0.12-0.13 % and 0.035 deg on the lobed and elliptical ones (the issue's goal,
+        0.2 % and 0.1 deg at 1 ms up to eps 0.9, met there), up to 0.41-0.46 % and 0.09 deg
+        next to the steps and grooves of the pocket, offset-halves and grooved bores at eps
+        0.9 (0.11 % up to eps 0.6), at 0.67-0.85 ms for force + Jacobian; ``grid=(216, 8)``
+        with the same options within 0.17-0.20 % there at 1.1-1.3 ms.  The former default,
+        ``grid=(48, 8), quadrature="edges"``: 0.33 %, 2.3-2.4 % and 2.6-3.3 % (0.1, 0.36-0.42
+        and 0.53-1.0 deg) at 0.19-0.22 ms; the cells-only (48, 8) the same on the smooth bores and
+        5-9 % next to steps and grooves; the edge film ``grid=(72, 8), quadrature="edges",
+        extrapolation="richardson"`` 0.04 %, 0.77-0.80 % and 1.6-2.1 % at 0.28-0.40 ms.
+        Around the bore the Swift-Stieber error is second order but irregular (the film's
+        ends fall anywhere among the cells; :mod:`rotorcas.bearings.reynolds`), so the goal
+        needs cells, not a Richardson step.
     cavitation : {"gumbel", "reynolds", "elrod-adams"}
         "gumbel": the full-film solution clipped at p = 0, as ShortBearing does (exact
         discrete solve by sine modes along x).  "reynolds": Swift-Stieber, p >= 0 with the
@@ -179,7 +176,9 @@ class FiniteBearing(JournalBearing):
         A bound, not a cost: once an update leaves the active set unchanged the rest are
         skipped (a switch that evaluates only the branch it takes), with the fully unrolled
         result bit for bit, so a call pays for the iterations its state needs (the default
-        films' force + Jacobian 1.5-1.9 times faster than unrolled in full).
+        films' force + Jacobian 1.5-1.9 times faster than unrolled in full).  The fine grid
+        of an extrapolated "reynolds" film starts from its partner's active set (1-4
+        updates on 144 x 8, where the Guembel set needs 3-16).
         The numpy-level calls (``force``, ``equilibrium``, ``coefficients``) check that the
         last one changed nothing and raise ConvergenceError otherwise.
     extrapolation : {"none", "richardson"}
@@ -567,16 +566,18 @@ class FiniteBearing(JournalBearing):
         (0.6 of the error at 36 x 8, eps 0.9), where 18 cells are not yet in the asymptotic
         range.  For "reynolds" (order 2 with ``quadrature="edges"``, 1 with "centres") the
         film's ends fall anywhere among the cells and the error is not monotone in the grid:
-        the estimate is an indication, not a bound.  On the default (48, 8), against (24, 4),
-        over every bore, eps 0.3-0.9 and directions -90 to 90 deg at L/D 0.5, it was
-        0.4-6 times the error (median 1.0-1.6; 0.1 of it at worst on the offset lobes); on
-        the edge film (72, 8) extrapolated along x, against (144, 16), 0.6-3.3 times
-        (median 1.1-1.3).
+        the estimate is an indication, not a bound.  On the default, (144, 8) extrapolated
+        along x, against (288, 16), on every bore at 13 states (eps 0.3-0.9, directions -90 to
+        90 deg) at L/D 0.5, it was 0.76-1.66 times the error against 432 x 24 (median 1.19);
+        on the former default (48, 8) with the step faces, against (24, 4), 0.4-6 times
+        (median 1.0-1.6; 0.1 of it at worst on the offset lobes); on the edge film (72, 8)
+        extrapolated along x, against (144, 16), 0.6-3.3 times (median 1.1-1.3).
 
         For an extrapolated film (``extrapolation="richardson"``) the comparison is with the
         next finer extrapolated film, twice the cells each way (its pair the grid and its
-        double), at order 4: the error of ``force`` is taken as 16/15 of its difference from
-        the finer one.  Not the difference from the plain grid's own force: that is the plain
+        double), at order 4 for "gumbel": the error of ``force`` is taken as 16/15 of its
+        difference from the finer one (for "reynolds", extrapolated along x only, at order 2:
+        4/3 of it).  Not the difference from the plain grid's own force: that is the plain
         grid's error, which the extrapolation removed, 10-100 times the extrapolated film's
         and no use as its estimate.  The extrapolation's residual is not monotone in the grid
         (the clipped film's edge and the bore's steps fall differently among the cells), so

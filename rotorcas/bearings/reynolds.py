@@ -83,12 +83,13 @@ active set does not change (everywhere but on a set of measure zero; the force i
 continuous there).  That derivative is the implicit function's, given to CasADi as the force
 function's custom Jacobian: one factorisation solves for the pressures and for the adjoint
 of the force with three right-hand sides, where CasADi's own reverse mode through the solve
-factorised again and formed the adjoint of every entry of A (three times the time on
-144 x 8).  An extrapolated film (along x) starts its iteration from the active set of its
-partner on half the axial intervals, prolonged along x, in 1-4 updates instead of 3-16;
-the problem of an M-matrix has one solution, so the film is the same, bit for bit.  On a
-mesh the discrete solution satisfies ``p >= 0`` and, as the mesh is refined, ``dp/dn = 0``
-at the rupture boundary (the obstacle-problem limit).
+(the adjoint of every entry of A, and a solve of its own) took 3.1-3.2 times as long for
+force + Jacobian on 144 x 8 (870-900 against 280 us).  An extrapolated film (along x)
+starts its iteration from the active set of its partner on half the axial intervals,
+prolonged along x, in 1-4 updates instead of 3-16; the problem of an M-matrix has one
+solution, so the film is the same, bit for bit.  On a mesh the discrete solution satisfies
+``p >= 0`` and, as the mesh is refined, ``dp/dn = 0`` at the rupture boundary (the
+obstacle-problem limit).
 
 Where the Swift-Stieber film's discretisation error comes from (L/D 0.5, eps 0.3-0.9,
 observed orders against 768 cells around and grids doubling each way; the measurements of
@@ -758,8 +759,8 @@ def _force_derivatives(sx: list[ca.SX], A_sx: ca.SX, f_sx: ca.SX, system: ca.Fun
     moves by ``dr`` with the state, so ``A~ dP = D dr`` and ``dF = W dP = (D lam)^T dr`` with
     ``lam = A~^-1 W^T`` (A~ symmetric): ``P`` and ``lam`` from one solve with three
     right-hand sides, then ``dr^T (D lam)`` by reverse mode of the residual (SX).  The same
-    derivative, to round-off, as CasADi's reverse mode through the solve, which factorises
-    ``A~`` again and forms the adjoint of every entry of A (three times the time on 144 x 8,
+    derivative, to round-off, as CasADi's reverse mode through the solve, which forms the
+    adjoint of every entry of A and solves again (3.1-3.2 times the time on 144 x 8,
     issue 25)."""
     n, nf = f_sx.shape[0], W.shape[0]
     P_sx, seeds = ca.SX.sym("P", n), ca.SX.sym("seeds", n, nf)
