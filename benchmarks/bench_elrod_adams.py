@@ -1,18 +1,21 @@
 """Cost of the mass-conserving (Elrod-Adams) film against Swift-Stieber's, side by side.
 
 The rotor of ``examples/elrod_adams_film.py`` (a 20 kg disk between a one-groove film
-bearing fed at 1 bar and a spring, 500 rad/s), on the film's default grid (54 x 8 for the
-groove): for each cavitation model the static solve, a Newmark transient of 4 revolutions
+bearing fed at 1 bar and a spring, 500 rad/s), on the Elrod-Adams default grid (54 x 8 for
+the groove): for each cavitation model the static solve, a Newmark transient of 4 revolutions
 at T/64 (``nonlinearity="film"``; for "elrod-adams" the film marched cell by cell with the
 rotor, :mod:`rotorcas.dynamics.film_memory`), its time per step (after a first run that
 builds the compiled functions), the mean Newton iterations, and the 1X amplitude at the
 bearing; then the film alone (``ElrodAdamsFilm.step`` with its Jacobian, the unit of the
 transient's cost) against the compiled Swift-Stieber force + Jacobian.
 
-Measured (one thread, quiet machine): Swift-Stieber 3.4 ms a step, Elrod-Adams 7.2 ms
-(2.1x); one film step with its Jacobian 0.93 ms against Swift-Stieber's compiled force +
-Jacobian 0.29 ms (0.47 ms and 6.0 ms a step before its active-set iteration stopped once
-settled, issue 25); 1X at the bearing 2.7947e-6 and 2.7964e-6 m.
+Measured (one thread, quiet machine): Swift-Stieber 3.3 ms a step, Elrod-Adams 6.8 ms
+(2.0x); one film step with its Jacobian 0.91 ms against Swift-Stieber's compiled force +
+Jacobian 0.17 ms (0.29 ms before its Jacobian came from the implicit function, 0.47 ms and
+6.0 ms a step before its active-set iteration stopped once settled, issue 25); 1X at the
+bearing 2.7947e-6 and 2.7964e-6 m.  Both films on 54 x 8 (the example pins the
+Swift-Stieber film to the Elrod-Adams default grid; its own default is 144 x 8
+extrapolated along x).
 
 Run: ``OPENBLAS_NUM_THREADS=1 PYTHONPATH=. python benchmarks/bench_elrod_adams.py``
 """

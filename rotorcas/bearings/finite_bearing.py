@@ -333,9 +333,9 @@ class FiniteBearing(JournalBearing):
 
     def _default_grid(self) -> tuple[int, int]:
         """The default grid; for a bore with grooves the next n_theta up that puts a face
-        on every groove edge (a multiple of 18 for the default 20-deg grooves: 72 for
-        "reynolds"), and on an extrapolated "gumbel" film on its half's too (a multiple of
-        36: 144)."""
+        on every groove edge (a multiple of 18 for the default 20-deg grooves: 144 for
+        "reynolds" as it is, 54 for "elrod-adams"), and on an extrapolated "gumbel" film on
+        its half's too (a multiple of 36: 144)."""
         n_theta, n_axial = _DEFAULT_GRID[self.cavitation]
         halved = self.extrapolation == "richardson" and self.cavitation == "gumbel"
         if not self.bore.grooves:
@@ -450,10 +450,11 @@ class FiniteBearing(JournalBearing):
 
         By reverse mode (two adjoint sweeps for the two force components; the forward mode
         that ``ca.jacobian`` picks sweeps the graph four times, 1.5 times the instructions
-        for "gumbel"); the same derivative to round-off.  For "reynolds" on an MX graph of
-        the film functions (their active sets constant); for "reynolds" each film's force
-        and Jacobian from one factorisation of its film equations (``force_jacobian`` of
-        :func:`~rotorcas.bearings.reynolds.reynolds_functions`)."""
+        for "gumbel"); the same derivative to round-off.  For "reynolds" an MX graph of the
+        film functions (their active sets constant), each film's force and Jacobian from
+        one factorisation of its film equations (``force_jacobian`` of
+        :func:`~rotorcas.bearings.reynolds.reynolds_functions`, the implicit function's
+        derivative)."""
         if self.cavitation == "reynolds":
             mx = [ca.MX.sym(n) for n in _INPUTS]
             masks = self._reynolds_masks(*mx)

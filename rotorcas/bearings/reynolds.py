@@ -84,10 +84,16 @@ continuous there).  That derivative is the implicit function's, given to CasADi 
 function's custom Jacobian: one factorisation solves for the pressures and for the adjoint
 of the force with three right-hand sides, where CasADi's own reverse mode through the solve
 (the adjoint of every entry of A, and a solve of its own) took 3.1-3.2 times as long for
-force + Jacobian on 144 x 8 (870-900 against 280 us).  An extrapolated film (along x)
-starts its iteration from the active set of its partner on half the axial intervals,
-prolonged along x, in 1-4 updates instead of 3-16; the problem of an M-matrix has one
-solution, so the film is the same, bit for bit.  On a mesh the discrete solution satisfies
+force + Jacobian on 144 x 8 (870-900 against 280 us).  It serves MX graphs and
+``FiniteBearing.jacobian_function`` (the bearing's equilibrium and coefficients, and
+every analysis's journal parameters); an SX graph that calls the force (the analyses'
+compiled systems) ignores a custom Jacobian and differentiates by CasADi's forward mode,
+many directions at once.  Forced through the custom Jacobian there (forward and reverse
+mode disabled), which an SX graph evaluates once per direction, a Newmark step took
+4.1 ms against 3.3 (``benchmarks/bench_elrod_adams.py``), so it is not.  An extrapolated
+film (along x) starts its iteration from the active set of its partner on half the axial
+intervals, prolonged along x, in 1-4 updates instead of 3-16; the problem of an M-matrix
+has one solution, so the film is the same, bit for bit.  On a mesh the discrete solution satisfies
 ``p >= 0`` and, as the mesh is refined, ``dp/dn = 0`` at the rupture boundary (the
 obstacle-problem limit).
 
@@ -633,8 +639,9 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     - ``active -> mask``: the film nodes (1) and cavitated ones (0) after ``iterations``
       active-set iterations from the Guembel set, declared constant to differentiation;
     - ``force(y, z, ydot, zdot, speed, mask) -> F`` (2x1, N): one sparse solve of the film
-      equations on that active set and the force; CasADi differentiates only this one, by
-      its custom Jacobian (the implicit function's derivative, one factorisation);
+      equations on that active set and the force; CasADi differentiates only this one: in
+      an MX graph by its custom Jacobian (the implicit function's derivative, one
+      factorisation), in an SX graph by its own forward and reverse modes;
     - ``state -> (P, P_faces, changes, violation)``: the nodal pressures (n_theta x
       n_axial/2, dimensionless), those on the step faces (``edges``: one row per face of
       :func:`step_faces`, else none), how many nodes the next iteration would switch, and
@@ -749,7 +756,7 @@ def _force_derivatives(sx: list[ca.SX], A_sx: ca.SX, f_sx: ca.SX, system: ca.Fun
                        W: ca.DM, F0: ca.DM, names: list[str]) -> tuple[ca.Function, ca.Function]:
     """``(custom_jacobian, force_jacobian)`` of the Swift-Stieber force ``F = W P + F0``
     (``P`` the film's solve on a fixed active set): the first the force function's
-    ``custom_jacobian``, so that every derivative CasADi takes of it (forward, reverse,
+    ``custom_jacobian``, so that a derivative an MX graph takes of it (forward, reverse,
     Hessians through this graph of its own) costs one factorisation; the second
     ``(y, z, ydot, zdot, speed, mask) -> (F, J)``, ``J = dF/d(y, z, ydot, zdot)``, force and
     Jacobian from that one factorisation.

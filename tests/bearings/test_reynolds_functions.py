@@ -81,11 +81,11 @@ def test_the_nested_start_settles_in_fewer_updates_on_the_same_film(kind, s):
     assert float(changes) == 0 and float(violation) < 1e-9
     assert float(plain.state(*s)[2]) > 0  # the Guembel start needs more than 5 updates
     assert float(exact.state(*s)[2]) == 0
-    mask = nested.active(*s, start)
-    np.testing.assert_array_equal(np.asarray(mask), np.asarray(exact.active(*s)))
-    # one active set, one solve: the same force, bit for bit
-    np.testing.assert_array_equal(np.asarray(nested.force(*s, mask)),
-                                  np.asarray(exact.force(*s, mask)))
+    # the same active set, and so the same pressures, bit for bit
+    np.testing.assert_array_equal(np.asarray(nested.active(*s, start)),
+                                  np.asarray(exact.active(*s)))
+    for a, b in zip(nested.state(*s, start)[:2], exact.state(*s)[:2], strict=True):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
 
 
 def test_the_extrapolated_film_with_its_nested_start_has_its_exact_jacobian():
@@ -94,7 +94,8 @@ def test_the_extrapolated_film_with_its_nested_start_has_its_exact_jacobian():
     F, J = (np.asarray(v) for v in brg.jacobian_function(*s))
     np.testing.assert_allclose(F.ravel(), brg.force(*s), rtol=1e-12)
     scale = np.array([DELTA, DELTA, DELTA * SPEED, DELTA * SPEED])
-    for k in range(4):  # steps that keep the active sets (brg.force checks them settled)
+    for k in range(4):  # steps small enough to keep the active sets (brg.force checks
+        # that they settled; a set that changed would show as a jump of the difference)
         h = np.zeros(5)
         h[k] = 1e-6 * scale[k]
         fd = (brg.force(*(np.array(s) + h)) - brg.force(*(np.array(s) - h))) / (2 * h[k])

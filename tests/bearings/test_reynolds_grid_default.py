@@ -133,30 +133,32 @@ def test_the_default_and_the_coarser_films_against_the_extrapolated_fine_film():
     default (48 x 8 with the step faces) and the edge film option (72 x 8 with 72 x 4)
     against the same film on 288 x 24 (with 288 x 12), on the cylindrical bore at eps 0.9
     and the pocket at eps 0.3 with the journal towards it (where the cells-only film errs
-    most).  Error model: around the bore second order (its coefficient irregular), so the
-    reference's own error is a third of the difference ``d`` from the film on 144 x 24 and
-    a film on n cells around errs by about ``(144 / n)^2 4/3 d``; along x the 8 / 4 pair
-    leaves a residual ``a``, the default's difference from the film on 144 x 24 (0.018-0.032 %
-    measured).  Asserted within twice the sum, with the reference's third.  Next to the
-    pocket the former default is at least twice as close as the cells-only 48 x 8, whose
-    step error is first order (measured 3.7 times), the edge film four times (measured 15)
-    and the default twenty times (measured 90)."""
+    most).  Error model: around the bore second order (its coefficient irregular), so with
+    ``d`` the difference of the film on 96 x 24 from the reference, the reference's own
+    error is ``d / 8`` and a film on n cells errs by about ``(96 / n)^2 9/8 d``; along x
+    the 8 / 4 pair leaves a residual ``a``, the 288 x 8 film's difference from the
+    reference (0.025-0.031 % measured).  Asserted within twice that, with the reference's
+    error (the default at 0.13-0.15 of its bound, the others at 0.02-0.57), and the default
+    within the issue's 0.2 % plus the reference's error (measured 0.030 % and 0.061 %).
+    Next to the pocket the former default is at least twice as close as the cells-only
+    48 x 8, whose step error is first order (measured 3.7 times), the edge film four times
+    (measured 15) and the default twenty times (measured 90)."""
     ss = dict(extrapolation="richardson", lcp_iterations=150, **EDGES)
     for kind, state in (("cylindrical", at(0.9, -50.0)), ("pocket", at(0.3, 90.0))):
         ref = bearing(kind, (288, 24), **ss).force(*state)
-        check = bearing(kind, (144, 24), **ss).force(*state)
-        d = np.linalg.norm(check - ref) / np.linalg.norm(ref)
+        d = load_attitude(bearing(kind, (96, 24), **ss).force(*state), ref)[0]
+        a = load_attitude(bearing(kind, (288, 8), **ss).force(*state), ref)[0]
         default = bearing(kind)
         assert (default.grid, default.extrapolation, default.quadrature) == (
             (144, 8), "richardson", "edges")
-        a = load_attitude(default.force(*state), check)[0]  # 8 / 4 against 24 / 12 along x
         edge = bearing(kind, (72, 8), extrapolation="richardson", **EDGES)
         errors = {144: load_attitude(default.force(*state), ref)[0],
                   48: load_attitude(bearing(kind, (48, 8), **EDGES).force(*state), ref)[0],
                   72: load_attitude(edge.force(*state), ref)[0]}
         cells_only, _ = load_attitude(bearing(kind, (48, 8)).force(*state), ref)
         for n, err in errors.items():
-            assert err < 2.0 * (((144 / n) ** 2 * 4.0 / 3.0 + 1.0 / 3.0) * d + a)
+            assert err < 2.0 * (((96 / n) ** 2 * 9.0 / 8.0 + 1.0 / 8.0) * d + a)
+        assert errors[144] < 2e-3 + d / 8.0
         if kind == "pocket":
             assert errors[48] < 0.5 * cells_only
             assert errors[72] < 0.25 * cells_only
