@@ -700,7 +700,7 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
         mask0 = ca.fmax(prolong_along_x(start, m), groove)
         P0, inputs = masked_solve(mask0), [*mx, start]
     else:  # from the Guembel set: the full film's solve, every node in the film
-        start, mask0, P0, inputs = None, ones, ca.solve(A0, f0, "ldl"), mx
+        start, mask0, P0, inputs = None, ones, masked_solve(ones), mx
     # skipped once an update leaves the active set unchanged (the unrolled result, exactly)
     A_sym, f_sym = ca.MX.sym("A", A0.sparsity()), ca.MX.sym("f", f0.shape[0])
     P, mask = until_settled("finite_film_active_set", [A_sym, f_sym], [A0, f0],

@@ -79,8 +79,9 @@ def test_until_settled_skips_the_iterations_after_the_settling_one():
     f = ca.Function("f", [a, mask0], [P, mask])
     out = f(ca.DM([1.0, 2.0, 3.0, -1.0, 5.0, 6.0]), ca.DM.zeros(6))
     np.testing.assert_array_equal(np.asarray(out[1]).ravel(), [1, 1, 1, 0, 0, 0])
-    # three growing updates and the one that finds the mask unchanged: 4 of the 50 solves
-    assert counting.calls == 4
+    # three growing updates; the fourth finds the mask unchanged and keeps the third's
+    # solve: 3 of the 50 solves
+    assert counting.calls == 3
 
 
 def test_until_settled_runs_every_iteration_of_a_cycling_mask():
