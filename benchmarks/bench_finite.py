@@ -49,7 +49,7 @@ within 0.003 %.  The "reynolds" films against 432 x 24 (whose difference from 21
 former reference, understated the films' errors there by about as much), worst over the
 directions: the default, 144 x 8 extrapolated along x, 0.04 % / 0.006 deg (cylindrical),
 0.12-0.13 % / 0.035 deg (lobed, elliptical), the goal met, and 0.41-0.46 % / 0.07-0.09 deg
-(pocket, offset-halves, grooves, at eps 0.9; 0.11 % up to eps 0.6), at 670-850 us (1.8-2.3
+(pocket, offset-halves, grooves, at eps 0.9; 0.11 % up to eps 0.6), at 680-800 us (1.8-2.3
 ms before its Jacobian came from the implicit function and its iteration from the half
 grid's active set); 216 x 8 extrapolated 0.014-0.096 % on the smooth bores and 0.17-0.20 %
 next to steps and grooves at 1.1-1.6 ms; the edge film 72 x 8 0.04 %, 0.77-0.80 % and

@@ -139,7 +139,7 @@ class FiniteBearing(JournalBearing):
         and 0.12-0.13 % and 0.035 deg on the lobed and elliptical ones (the issue's goal,
         0.2 % and 0.1 deg at 1 ms up to eps 0.9, met there), up to 0.41-0.46 % and 0.09 deg
         next to the steps and grooves of the pocket, offset-halves and grooved bores at eps
-        0.9 (0.11 % up to eps 0.6), at 0.67-0.85 ms for force + Jacobian; ``grid=(216, 8)``
+        0.9 (0.11 % up to eps 0.6), at 0.68-0.80 ms for force + Jacobian; ``grid=(216, 8)``
         with the same options within 0.17-0.20 % there at 1.1-1.3 ms.  The former default,
         ``grid=(48, 8), quadrature="edges"``: 0.33 %, 2.3-2.4 % and 2.6-3.3 % (0.1, 0.36-0.42
         and 0.53-1.0 deg) at 0.19-0.22 ms; the cells-only (48, 8) the same on the smooth bores and
