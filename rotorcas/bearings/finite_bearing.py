@@ -379,19 +379,34 @@ class FiniteBearing(JournalBearing):
                                    self.quadrature == "edges", nested)
                 for grid, nested in films]
 
-    def _reynolds_masks(self, y, z, ydot, zdot, speed) -> list:
-        """The active sets of :attr:`_reynolds_films` (SX, MX or numbers), each nested film
-        started from the next one's."""
+    def _reynolds_masks(self, y, z, ydot, zdot, speed, first: int = 0) -> list:
+        """The active sets of the films ``_reynolds_films[first:]`` (SX, MX or numbers),
+        each nested film started from the next one's."""
         masks: list = []
-        for film in reversed(self._reynolds_films):
+        for film in reversed(self._reynolds_films[first:]):
             masks.append(film.active(y, z, ydot, zdot, speed, *masks[-1:]))
         return masks[::-1]
+
+    def _reynolds_extrapolated(self, evaluate, y, z, ydot, zdot, speed) -> tuple:
+        """``evaluate(film, mask)`` (a tuple of outputs) for every film of
+        :attr:`_reynolds_films` on its active set, combined along x as
+        ``(4 F_h - F_2h) / 3`` for an extrapolated film."""
+        # the active set enters through a comparison, which differentiation sees as a
+        # constant: the iterations that found it are evaluated once and never differentiated
+        outs = [evaluate(film, ca.if_else(mask > 0.5, 1.0, 0.0))
+                for film, mask in zip(self._reynolds_films,
+                                      self._reynolds_masks(y, z, ydot, zdot, speed),
+                                      strict=True)]
+        if len(outs) == 2:  # along x only: (4 F_h - F_2h) / 3 of the axial intervals
+            return tuple((4.0 * a - b) / 3.0 for a, b in zip(*outs, strict=True))
+        return outs[0]
 
     def _reynolds_states(self, y, z, ydot, zdot, speed) -> list:
         """The ``state`` outputs ``(P, P_faces, changes, violation)`` of every film of
         :attr:`_reynolds_films` at a state (numbers), the grid's first."""
-        starts = [*self._reynolds_masks(y, z, ydot, zdot, speed)[1:], None]
-        return [film.state(y, z, ydot, zdot, speed, *([] if start is None else [start]))
+        # each nested film's start, the next one's active set; the last film none
+        starts = [[m] for m in self._reynolds_masks(y, z, ydot, zdot, speed, first=1)] + [[]]
+        return [film.state(y, z, ydot, zdot, speed, *start)
                 for film, start in zip(self._reynolds_films, starts, strict=True)]
 
     @cached_property
@@ -432,17 +447,9 @@ class FiniteBearing(JournalBearing):
 
     def _reynolds_force(self, y, z, ydot, zdot, speed):
         """The Swift-Stieber force, SX or MX (extrapolated along x if so chosen)."""
-        forces = []
-        masks = self._reynolds_masks(y, z, ydot, zdot, speed)
-        for film, mask in zip(self._reynolds_films, masks, strict=True):
-            # the active set enters through a comparison, which differentiation sees as a
-            # constant: the iterations that found it are evaluated once and never
-            # differentiated
-            forces.append(film.force(y, z, ydot, zdot, speed,
-                                     ca.if_else(mask > 0.5, 1.0, 0.0)))
-        if len(forces) == 2:  # along x only: (4 F_h - F_2h) / 3 of the axial intervals
-            return (4.0 * forces[0] - forces[1]) / 3.0
-        return forces[0]
+        return self._reynolds_extrapolated(
+            lambda film, mask: (film.force(y, z, ydot, zdot, speed, mask),),
+            y, z, ydot, zdot, speed)[0]
 
     @cached_property
     def jacobian_function(self) -> ca.Function:
@@ -457,13 +464,8 @@ class FiniteBearing(JournalBearing):
         derivative)."""
         if self.cavitation == "reynolds":
             mx = [ca.MX.sym(n) for n in _INPUTS]
-            masks = self._reynolds_masks(*mx)
-            pairs = [film.force_jacobian(*mx, ca.if_else(mask > 0.5, 1.0, 0.0))
-                     for film, mask in zip(self._reynolds_films, masks, strict=True)]
-            if len(pairs) == 2:  # along x only: (4 F_h - F_2h) / 3 of the axial intervals
-                Fm, Jm = ((4.0 * a - b) / 3.0 for a, b in zip(*pairs, strict=True))
-            else:
-                Fm, Jm = pairs[0]
+            Fm, Jm = self._reynolds_extrapolated(
+                lambda film, mask: tuple(film.force_jacobian(*mx, mask)), *mx)
             return ca.Function("film_jacobian", mx, [Fm, Jm], list(_INPUTS), ["F", "J"])
         syms, F = self._graph
         J = ca.jtimes(F, ca.vertcat(*syms[:4]), ca.SX.eye(2), True).T

@@ -684,9 +684,7 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     on_faces = step_faces(bore, grid) if edges else []
 
     def masked_solve(mask, A=A0, f=f0):
-        # film equations on the film nodes, P = 0 on the cavitated ones; symmetric
-        D = ca.diag(mask)
-        return ca.solve(ca.mtimes(D, ca.mtimes(A, D)) + ca.diag(ones - mask), mask * f, "ldl")
+        return ca.solve(_on_active_set(A, mask), mask * f, "ldl")
 
     groove = ca.DM(np.concatenate([np.repeat(grid.groove.astype(float), m),
                                    np.zeros(len(on_faces) * m)]))
@@ -700,7 +698,7 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
         mask0 = ca.fmax(prolong_along_x(start, m), groove)
         P0, inputs = masked_solve(mask0), [*mx, start]
     else:  # from the Guembel set: the full film's solve, every node in the film
-        start, mask0, P0, inputs = None, ones, masked_solve(ones), mx
+        mask0, P0, inputs = ones, masked_solve(ones), mx
     # skipped once an update leaves the active set unchanged (the unrolled result, exactly)
     A_sym, f_sym = ca.MX.sym("A", A0.sparsity()), ca.MX.sym("f", f0.shape[0])
     P, mask = until_settled("finite_film_active_set", [A_sym, f_sym], [A0, f0],
@@ -727,6 +725,13 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
                         [ca.reshape(P[: n * m], m, n).T, faces, changes, viol], in_names,
                         ["P", "P_faces", "changes", "violation"])
     return ReynoldsFilm(active, force, state, force_jacobian)
+
+
+def _on_active_set(A, mask):
+    """``A~ = D A D + (I - D)``, ``D = diag(mask)``: the film equations on the film nodes
+    and ``P = 0`` on the cavitated ones, symmetric as A (MX)."""
+    D = ca.diag(mask)
+    return ca.mtimes(D, ca.mtimes(A, D)) + ca.diag(ca.DM.ones(mask.shape[0]) - mask)
 
 
 def _force_weights(bore: Bore, g: FilmGrid, on_faces: list[int], weights, scale: float,
@@ -777,10 +782,8 @@ def _force_derivatives(sx: list[ca.SX], A_sx: ca.SX, f_sx: ca.SX, system: ca.Fun
     mx = [ca.MX.sym(s) for s in names]
     mask, out = ca.MX.sym("mask", n), ca.MX.sym("out_F", nf)
     A, f = system(*mx)
-    D = ca.diag(mask)
-    tilde = ca.mtimes(D, ca.mtimes(A, D)) + ca.diag(ca.DM.ones(n) - mask)
-    sol = ca.solve(tilde, ca.horzcat(mask * f, W.T), "ldl")
-    dF = vjp(*mx, sol[:, 0], ca.mtimes(D, sol[:, 1:])).T  # dF/d(y, z, ydot, zdot, speed)
+    sol = ca.solve(_on_active_set(A, mask), ca.horzcat(mask * f, W.T), "ldl")
+    dF = vjp(*mx, sol[:, 0], ca.mtimes(ca.diag(mask), sol[:, 1:])).T  # d(y, z, ..., speed)
     custom = ca.Function("jac_finite_film_reynolds", [*mx, mask, out],
                          [dF[:, k] for k in range(len(names))] + [ca.MX(nf, n)],
                          [*names, "mask", "out_F"], [f"jac_F_{s}" for s in [*names, "mask"]])
