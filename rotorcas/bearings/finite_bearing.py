@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import cast
+from typing import NamedTuple, cast
 
 import casadi as ca
 import numpy as np
@@ -46,6 +46,17 @@ _DEFAULT_FILM = {"gumbel": {"extrapolation": "richardson", "quadrature": "edges"
 # iteration): 0.2 % and 0.1 deg up to eps 0.9 on the smooth bores within 1 ms, 6-7 times
 # closer next to steps and grooves than the former default, the plain 48 x 8 with the
 # same faces, at about 4 times its cost (benchmarks/bench_finite.py)
+
+
+class _PlannedFilm(NamedTuple):
+    """One Swift-Stieber film of a FiniteBearing's force: its functions, the film whose
+    active set its iteration starts from (an index into the plan, None: the Guembel set) and
+    its weight in the force (its share times the plan's common denominator; 0: a start
+    only)."""
+
+    film: ReynoldsFilm
+    start: int | None
+    weight: int
 
 
 @dataclass(frozen=True)
@@ -178,7 +189,9 @@ class FiniteBearing(JournalBearing):
         result bit for bit, so a call pays for the iterations its state needs (the default
         films' force + Jacobian 1.5-1.9 times faster than unrolled in full).  The fine grid
         of an extrapolated "reynolds" film starts from its partner's active set (1-4
-        updates on 144 x 8, where the Guembel set needs 3-16).
+        updates on 144 x 8, where the Guembel set needs 3-16), and the partner from that of
+        the film on half its cells around the bore where they fit it (1-2 updates on
+        144 x 4 instead of 6-11).
         The numpy-level calls (``force``, ``equilibrium``, ``coefficients``) check that the
         last one changed nothing and raise ConvergenceError otherwise.
     extrapolation : {"none", "richardson"}
@@ -365,49 +378,73 @@ class FiniteBearing(JournalBearing):
         return film_grid(self.bore, n_theta, n_axial)
 
     @cached_property
-    def _reynolds_films(self) -> list[ReynoldsFilm]:
-        """The Swift-Stieber films the force combines: the grid's, and for an extrapolated
-        film the one with half the axial intervals, whose active set the grid's film starts
-        from (``nested``: 1-4 updates instead of 3-16 on 144 x 8, the same settled
-        result)."""
+    def _reynolds_films(self) -> list[_PlannedFilm]:
+        """The Swift-Stieber films the force combines and the films their iterations start
+        from, each starting film after those it starts: the grid's; for an extrapolated
+        film the grid's with half the axial intervals (``weight`` -1, the grid's 4, over 3),
+        whose active set the grid's film starts from (``nested="x"``: 1-4 updates instead
+        of 3-16 on 144 x 8), and the one with half its cells as well, whose active set that
+        one starts from (``nested="theta"``, a start only: 1-2 updates instead of 6-11 on
+        144 x 4), if half the cells fit the bore.  Every film settles on the same active set
+        from any start, so the starts change the cost, not the force."""
         g = self.film_grid
-        films = [(g, self.extrapolation == "richardson")]
-        if self.extrapolation == "richardson":
-            films.append((film_grid(self.bore, g.n_theta, g.n_axial // 2), False))
-        return [reynolds_functions(self.bore, grid, self.radius, self.length, self.viscosity,
-                                   cast(int, self.lcp_iterations), self.supply,
-                                   self.quadrature == "edges", nested)
-                for grid, nested in films]
+        n, na = g.n_theta, g.n_axial
+        edges, its = self.quadrature == "edges", cast(int, self.lcp_iterations)
 
-    def _reynolds_masks(self, y, z, ydot, zdot, speed, first: int = 0) -> list:
-        """The active sets of the films ``_reynolds_films[first:]`` (SX, MX or numbers),
-        each nested film started from the next one's."""
-        masks: list = []
-        for film in reversed(self._reynolds_films[first:]):
-            masks.append(film.active(y, z, ydot, zdot, speed, *masks[-1:]))
-        return masks[::-1]
+        def film(grid, nested):
+            return reynolds_functions(self.bore, grid, self.radius, self.length,
+                                      self.viscosity, its, self.supply, edges, nested)
+
+        if self.extrapolation != "richardson":
+            return [_PlannedFilm(film(g, None), None, 1)]
+        half_x = film_grid(self.bore, n, na // 2)
+        if n % 2 or n // 2 < 12 or not fits_grid(self.bore, n // 2):
+            return [_PlannedFilm(film(g, "x"), 1, 4), _PlannedFilm(film(half_x, None), None, -1)]
+        coarse = film_grid(self.bore, n // 2, na // 2)
+        return [_PlannedFilm(film(g, "x"), 1, 4), _PlannedFilm(film(half_x, "theta"), 2, -1),
+                _PlannedFilm(film(coarse, None), None, 0)]
+
+    def _reynolds_masks(self, y, z, ydot, zdot, speed) -> list:
+        """The active sets of the films of :attr:`_reynolds_films` (SX, MX or numbers), each
+        started from that of its ``start``."""
+        films = self._reynolds_films
+        masks: list = [None] * len(films)
+        for k in reversed(range(len(films))):
+            masks[k] = films[k].film.active(y, z, ydot, zdot, speed,
+                                            *self._start_of(films[k], masks))
+        return masks
+
+    @staticmethod
+    def _start_of(planned: _PlannedFilm, masks: list) -> list:
+        """The extra input of a planned film's ``active`` and ``state``: the active set it
+        starts from, if any."""
+        return [] if planned.start is None else [masks[planned.start]]
 
     def _reynolds_extrapolated(self, evaluate, y, z, ydot, zdot, speed) -> tuple:
         """``evaluate(film, mask)`` (a tuple of outputs) for every film of
-        :attr:`_reynolds_films` on its active set, combined along x as
-        ``(4 F_h - F_2h) / 3`` for an extrapolated film."""
+        :attr:`_reynolds_films` with a weight on its active set, combined as
+        ``sum(weight * out) / sum(weight)`` (``(4 F_h - F_2h) / 3`` along x)."""
         # the active set enters through a comparison, which differentiation sees as a
         # constant: the iterations that found it are evaluated once and never differentiated
-        outs = [evaluate(film, ca.if_else(mask > 0.5, 1.0, 0.0))
-                for film, mask in zip(self._reynolds_films,
-                                      self._reynolds_masks(y, z, ydot, zdot, speed),
-                                      strict=True)]
-        if len(outs) == 2:  # along x only: (4 F_h - F_2h) / 3 of the axial intervals
-            return tuple((4.0 * a - b) / 3.0 for a, b in zip(*outs, strict=True))
-        return outs[0]
+        films = self._reynolds_films
+        masks = self._reynolds_masks(y, z, ydot, zdot, speed)
+        outs = [(p.weight, evaluate(p.film, ca.if_else(mask > 0.5, 1.0, 0.0)))
+                for p, mask in zip(films, masks, strict=True) if p.weight]
+        if len(outs) == 1:
+            return outs[0][1]
+        total = float(sum(w for w, _ in outs))
+        sums = [float(outs[0][0]) * v for v in outs[0][1]]
+        for w, out in outs[1:]:
+            sums = [a - b if w == -1 else a + float(w) * b for a, b in zip(sums, out, strict=True)]
+        return tuple(v / total for v in sums)
 
     def _reynolds_states(self, y, z, ydot, zdot, speed) -> list:
-        """The ``state`` outputs ``(P, P_faces, changes, violation)`` of every film of
-        :attr:`_reynolds_films` at a state (numbers), the grid's first."""
-        # each nested film's start, the next one's active set; the last film none
-        starts = [[m] for m in self._reynolds_masks(y, z, ydot, zdot, speed, first=1)] + [[]]
-        return [film.state(y, z, ydot, zdot, speed, *start)
-                for film, start in zip(self._reynolds_films, starts, strict=True)]
+        """The ``state`` outputs ``(P, P_faces, changes, violation)`` of the films of
+        :attr:`_reynolds_films` with a weight, at a state (numbers), the grid's first."""
+        films = self._reynolds_films
+        masks = self._reynolds_masks(y, z, ydot, zdot, speed)
+        return [p.film.state(y, z, ydot, zdot, speed, *self._start_of(p, masks))
+                for p in films if p.weight]
 
     @cached_property
     def elrod_adams(self) -> ElrodAdamsFilm:

@@ -92,8 +92,10 @@ many directions at once.  Forced through the custom Jacobian there (forward and 
 mode disabled), which an SX graph evaluates once per direction, a Newmark step took
 4.1 ms against 3.3 (``benchmarks/bench_elrod_adams.py``), so it is not.  An extrapolated
 film (along x) starts its iteration from the active set of its partner on half the axial
-intervals, prolonged along x, in 1-4 updates instead of 3-16; the problem of an M-matrix
-has one solution, so the film is the same, bit for bit.  On a mesh the discrete solution satisfies
+intervals, prolonged along x, in 1-4 updates instead of 3-16, and the partner from that of
+the film on half its cells around the bore, prolonged round it (:func:`prolong_around`), in
+1-2 instead of 6-11; the problem of an M-matrix has one solution, so the film is the same,
+bit for bit.  On a mesh the discrete solution satisfies
 ``p >= 0`` and, as the mesh is refined, ``dp/dn = 0`` at the rupture boundary (the
 obstacle-problem limit).
 
@@ -153,8 +155,8 @@ from .active_set import until_settled
 from .geometry import TWO_PI, Bore
 
 __all__ = ["FilmGrid", "ReynoldsFilm", "face_fields", "film_grid", "fits_grid",
-           "guembel_force_sx", "guembel_pressure_sx", "prolong_along_x", "reynolds_functions",
-           "step_faces", "system_sx"]
+           "guembel_force_sx", "guembel_pressure_sx", "prolong_along_x", "prolong_around",
+           "reynolds_functions", "step_faces", "system_sx"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -630,9 +632,32 @@ def prolong_along_x(coarse, m: int):
     return ca.reshape(fine, m * rows.shape[1], 1)
 
 
+def prolong_around(coarse, n_theta: int, n_faces: int, m: int):
+    """A film's active set (1 film, 0 cavitated) on ``n_theta`` cells around the bore (then
+    ``n_faces`` step faces; ``m`` axial nodes per row, the unknowns' order of
+    :func:`system_sx`) from that of the same film on half the cells (``n_theta`` even, the
+    bore's steps on the coarser faces too, so the same step faces in the same order), MX or
+    DM: each fine cell takes the state of the coarse cell holding it, each step face its own.
+    (Also putting in the film a fine cell whose coarse neighbour on its side is, so that the
+    film starts on the film side of its ends, took 1-3 updates on 144 x 4 from 72 x 4 where
+    this takes 1-2.)
+    """
+    nc = n_theta // 2
+    if n_theta % 2 or nc < 1:
+        raise ModelError(f"prolong_around needs an even number of cells, got {n_theta}")
+    pick = np.zeros((n_theta + n_faces, nc + n_faces))
+    for i in range(n_theta):
+        pick[i, i // 2] = 1.0
+    for q in range(n_faces):
+        pick[n_theta + q, nc + q] = 1.0
+    rows = ca.reshape(coarse, m, coarse.shape[0] // m).T  # row r: theta row r's nodes
+    fine = ca.mtimes(ca.DM(pick), rows)
+    return ca.reshape(fine.T, m * (n_theta + n_faces), 1)
+
+
 def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
                        viscosity: float, iterations: int, supply: float = 0.0,
-                       edges: bool = False, nested: bool = False) -> ReynoldsFilm:
+                       edges: bool = False, nested: str | None = None) -> ReynoldsFilm:
     """The :class:`ReynoldsFilm` of a Swift-Stieber film: MX functions of (y, z, ydot, zdot,
     speed), never inlined (they are called inside SX graphs):
 
@@ -661,17 +686,23 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
     the trapezoid rule on the cell centres and those faces (a groove edge at the groove's
     pressure) around the bore.
 
-    With ``nested`` (``grid.n_axial`` a multiple of 4), ``active`` and ``state`` take a sixth
-    input, ``start``: the mask of the same film on half the axial intervals (``active`` of
-    that film), from which the iteration starts, prolonged along x
+    With ``nested="x"`` (``grid.n_axial`` a multiple of 4), ``active`` and ``state`` take a
+    sixth input, ``start``: the mask of the same film on half the axial intervals (``active``
+    of that film), from which the iteration starts, prolonged along x
     (:func:`prolong_along_x`) and solved once, instead of from the Guembel set.  The film's
     ends and rupture lines hardly move between the two grids, so the iteration settles in
     1-4 updates instead of 3-16 (144 x 8, L/D 0.5, cylindrical, pocket, three-lobe,
-    elliptical and offset-halves bores, eps 0.3-0.9).  The complementarity problem of an
-    M-matrix has one solution, which the iteration reaches from any start (Hintermueller,
-    Ito and Kunisch 2003, monotonically from its second iterate), so a settled result is the
-    same, bit for bit, from either start.
+    elliptical and offset-halves bores, eps 0.3-0.9).  With ``nested="theta"``
+    (``grid.n_theta`` even, the bore's steps on the faces of half the cells) ``start`` is
+    the mask of the same film on half the cells around the bore, prolonged by
+    :func:`prolong_around`: 1-2 updates instead of 6-11 on 144 x 4 from 72 x 4 (pocket,
+    cylindrical and three-lobe bores, eps 0.3-0.9, four journal directions).  The
+    complementarity problem of an M-matrix has one solution, which the iteration reaches
+    from any start (Hintermueller, Ito and Kunisch 2003, monotonically from its second
+    iterate), so a settled result is the same, bit for bit, from any start.
     """
+    if nested not in (None, "x", "theta"):
+        raise ModelError(f"nested must be None, 'x' or 'theta', got {nested!r}")
     names = ["y", "z", "ydot", "zdot", "speed"]
     sx = [ca.SX.sym(s) for s in names]
     A_sx, f_sx = system_sx(bore, grid, radius, length, sx[0], sx[1], sx[2], sx[3], sx[4],
@@ -693,9 +724,13 @@ def reynolds_functions(bore: Bore, grid: FilmGrid, radius: float, length: float,
         return ca.fmax(ca.if_else(P - (ca.mtimes(A, P) - f) / ca.diag(A) > 0, 1.0, 0.0),
                        groove)
 
-    if nested:  # from the active set of the film on half the axial intervals
+    if nested == "x":  # from the active set of the film on half the axial intervals
         start = ca.MX.sym("start", f0.shape[0] // 2)
         mask0 = ca.fmax(prolong_along_x(start, m), groove)
+        P0, inputs = masked_solve(mask0), [*mx, start]
+    elif nested == "theta":  # from that of the film on half the cells around the bore
+        start = ca.MX.sym("start", (n // 2 + len(on_faces)) * m)
+        mask0 = ca.fmax(prolong_around(start, n, len(on_faces), m), groove)
         P0, inputs = masked_solve(mask0), [*mx, start]
     else:  # from the Guembel set: the full film's solve, every node in the film
         mask0, P0, inputs = ones, masked_solve(ones), mx

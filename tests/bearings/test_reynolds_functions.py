@@ -2,7 +2,8 @@
 the custom Jacobian of the force against central differences of the same force, the
 force-and-Jacobian function against the force and its custom Jacobian, and the nested start
 (the active set prolonged from half the axial intervals) against the Guembel start, which
-the complementarity problem's uniqueness says must give the same film (issue 25)."""
+the complementarity problem's uniqueness says must give the same film; the same for the start
+from half the cells around the bore (issue 25)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,13 @@ import numpy as np
 import pytest
 
 import rotorcas as rc
-from rotorcas.bearings.reynolds import film_grid, prolong_along_x, reynolds_functions
+from rotorcas.bearings.reynolds import (
+    film_grid,
+    prolong_along_x,
+    prolong_around,
+    reynolds_functions,
+    step_faces,
+)
 
 DELTA, SPEED = 30e-6, 500.0
 
@@ -30,7 +37,7 @@ def state(eps, deg, squeeze=0.0):
             squeeze * DELTA * SPEED * math.cos(a + 1.0), 0.5 * squeeze * DELTA * SPEED, SPEED)
 
 
-def films(brg, grid, iterations, nested=False):
+def films(brg, grid, iterations, nested=None):
     return reynolds_functions(brg.bore, film_grid(brg.bore, *grid), brg.radius, brg.length,
                               brg.viscosity, iterations, brg.supply, True, nested)
 
@@ -41,6 +48,14 @@ def test_prolong_along_x_takes_every_second_node_and_either_neighbour_between():
     np.testing.assert_array_equal(fine, [1, 1, 1, 0, 0, 0, 1, 1])
     with pytest.raises(rc.ModelError, match="even number of axial nodes"):
         prolong_along_x(ca.DM([1, 0, 1]), 3)
+
+
+def test_prolong_around_gives_each_fine_cell_its_coarse_cell_and_each_face_its_own():
+    # two coarse cells and one step face, two axial nodes per row: rows (1, 0), (0, 1), (1, 1)
+    fine = np.asarray(prolong_around(ca.DM([1, 0, 0, 1, 1, 1]), 4, 1, 2)).ravel()
+    np.testing.assert_array_equal(fine, [1, 0, 1, 0, 0, 1, 0, 1, 1, 1])
+    with pytest.raises(rc.ModelError, match="even number of cells"):
+        prolong_around(ca.DM([1, 0, 1]), 3, 0, 1)
 
 
 @pytest.mark.parametrize(("kind", "s"), [("pocket", state(0.6, 20.0, 0.2)),
@@ -75,13 +90,36 @@ def test_the_nested_start_settles_in_fewer_updates_on_the_same_film(kind, s):
     brg = bearing(kind, (144, 8))
     half = films(brg, (144, 4), 48)
     start = half.active(*s)
-    nested, plain, bound = films(brg, (144, 8), 5, True), films(brg, (144, 8), 5), 48
+    nested, plain, bound = films(brg, (144, 8), 5, "x"), films(brg, (144, 8), 5), 48
     exact = films(brg, (144, 8), bound)
     _, _, changes, violation = nested.state(*s, start)
     assert float(changes) == 0 and float(violation) < 1e-9
     assert float(plain.state(*s)[2]) > 0  # the Guembel start needs more than 5 updates
     assert float(exact.state(*s)[2]) == 0
     # the same active set, and so the same pressures, bit for bit
+    np.testing.assert_array_equal(np.asarray(nested.active(*s, start)),
+                                  np.asarray(exact.active(*s)))
+    for a, b in zip(nested.state(*s, start)[:2], exact.state(*s)[:2], strict=True):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+
+
+@pytest.mark.parametrize(("kind", "s"), [("pocket", state(0.9, 40.0)),
+                                         ("offset-halves", state(0.6, -50.0, 0.2)),
+                                         ("axial-groove", state(0.9, 15.0)),
+                                         ("cylindrical", state(0.3, -70.0))])
+def test_the_start_from_half_the_cells_settles_in_fewer_updates_on_the_same_film(kind, s):
+    brg = bearing(kind, (144, 4))
+    coarse = films(brg, (72, 4), 48)
+    assert len(step_faces(brg.bore, film_grid(brg.bore, 72, 4))) == len(
+        step_faces(brg.bore, brg.film_grid))  # the same step faces on both grids
+    start = coarse.active(*s)
+    assert float(coarse.state(*s)[2]) == 0  # the start itself settled
+    nested, plain, exact = films(brg, (144, 4), 3, "theta"), films(brg, (144, 4), 3), films(
+        brg, (144, 4), 48)
+    _, _, changes, violation = nested.state(*s, start)
+    assert float(changes) == 0 and float(violation) < 1e-9
+    assert float(plain.state(*s)[2]) > 0  # the Guembel start needs more than 3 updates
+    assert float(exact.state(*s)[2]) == 0
     np.testing.assert_array_equal(np.asarray(nested.active(*s, start)),
                                   np.asarray(exact.active(*s)))
     for a, b in zip(nested.state(*s, start)[:2], exact.state(*s)[:2], strict=True):
