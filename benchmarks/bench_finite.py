@@ -11,13 +11,15 @@ Part 2 (issue 25, item 5): for every bore (cylindrical, pocket, three-lobe, thre
 offset, elliptical, offset-halves, axial-groove fed at 0.1 MPa), L/D = 0.5, and every model
 (the "gumbel" default, the previous "gumbel" default, plain 72 x 16, the "reynolds"
 default, 144 x 8 with the step faces' pressures as unknowns, extrapolated along x with
-144 x 4, the same on 216 x 8, the edge film, 72 x 8 with 72 x 4, the former default,
+144 x 4, its cells graded towards the steps and grooves, the same on uniform cells (the
+default before), and on 216 x 8, the edge film, 72 x 8 with 72 x 4, the former default,
 48 x 8 (54 x 8 grooved) with the step faces, the same grid cells only, and, cylindrical
 bore only, the table of the gumbel
 default), at eps =
 0.3, 0.6, 0.9: force + Jacobian time per call (the minimum over repeats: the machine is
 shared) and the error of the load (magnitude, %) and of the attitude (deg), at the journal
-direction -50 deg and the worst of the directions -90 to 90 deg by 15, against the converged
+direction -50 deg and the worst of the directions all round the bore (-180 to 165 deg by
+15), against the converged
 film, and the thousands of instructions of the compiled force + Jacobian (the deterministic
 part of the cost, where the time of a shared machine is not):
 
@@ -38,25 +40,26 @@ is missing or was made for other directions; the Swift-Stieber ones alone when t
 lacks them).  Threads are pinned to one
 (threadpoolctl); the timings are the best of 5 repeats (part 1) and of 20 (part 2).
 
-Measured (2-core machine shared with other jobs, issue 25): the former "gumbel" default
-(plain 72 x 16) 0.2-0.6 % and 0.03-0.13 deg at -50 deg, worst over the directions 0.2-4.3 %
-and up to 0.8 deg (pocket, offset-halves, grooves at eps 0.9), 270-520 us; the default now,
-the extrapolated 120 x 12 with edge nodes (144 x 12 grooved), within 0.08 % and 0.035 deg on
-every bore at every eps and direction, 480-790 us (240 thousand instructions against 156
-for the plain 72 x 16, 293 for it before its kernels were made leaner); the table 38-40 us and
-within 0.003 %.  The "reynolds" films against 432 x 24 (whose difference from 216 x 24 is
-0.01-0.04 % on the smooth bores and 0.15-0.19 % next to steps and grooves; 216 x 24, the
-former reference, understated the films' errors there by about as much), worst over the
-directions: the default, 144 x 8 extrapolated along x, 0.04 % / 0.006 deg (cylindrical),
-0.12-0.13 % / 0.035 deg (lobed, elliptical), the goal met, and 0.41-0.46 % / 0.07-0.09 deg
-(pocket, offset-halves, grooves, at eps 0.9; 0.11 % up to eps 0.6), at 680-800 us (1.8-2.3
-ms before its Jacobian came from the implicit function and its iteration from the half
-grid's active set); 216 x 8 extrapolated 0.014-0.096 % on the smooth bores and 0.17-0.20 %
-next to steps and grooves at 1.1-1.6 ms; the edge film 72 x 8 0.04 %, 0.77-0.80 % and
-1.6-2.1 % at 280-400 us (660-810 before); the former default 48 x 8 with the step faces
-0.33 % / 0.1 deg, 2.3-2.4 % / 0.36-0.42 deg and 2.6-3.3 % / 0.53-1.0 deg at 190-220 us
-(290-350 before); the cells-only 48 x 8 the same on the smooth bores and 5.1 % (offset
-lobes), 6.9 % (pocket), 7.2 % (grooves) and 9.2 % (offset-halves).
+Measured (2-core machine shared with other jobs, issue 25), the worst all round the bore:
+the former "gumbel" default (plain 72 x 16) 0.2-0.6 % and 0.03-0.13 deg at -50 deg, worst
+0.6-11 % and up to 9 deg (the pocket, with the journal towards it), 250-370 us; the default
+now, the extrapolated 120 x 12 with edge nodes (144 x 12 grooved), within 0.08 % and 0.014
+deg on every bore but the pocket (0.21 % and 0.11 deg there, the journal towards it),
+450-540 us (240 thousand instructions against 156 for the plain 72 x 16); the table 21-23 us
+and within 0.003 %.  The "reynolds" films against 432 x 24 (whose difference from 216 x 24
+is 0.01-0.04 % on the smooth bores and 0.16-0.19 % next to steps and grooves): the default,
+144 x 8 extrapolated along x, 0.04 % / 0.006 deg (cylindrical), 0.12-0.13 % / 0.037 deg
+(lobed, elliptical), with graded cells 0.17-0.18 % / 0.06 deg (offset halves, offset lobes),
+the goal met, and 0.21 % / 0.04 deg (grooves, eps 0.9) and 0.21 % / 0.16 deg (pocket, the
+journal towards it at eps 0.3), at 600-800 us; on uniform cells (the default before) the
+same on the smooth bores, 0.13 % (offset lobes), 0.44-0.46 % (offset halves, grooves) and
+1.06 % / 0.37 deg (pocket, at its dam at eps 0.9), at the same cost; 216 x 8 on uniform
+cells 0.014-0.07 % on the smooth bores and 0.18-0.20 % next to steps and grooves at
+0.95-1.5 ms; the edge film 72 x 8 0.04 %, 0.77-0.80 % and 1.7-3.6 % at 270-380 us; the
+former default 48 x 8 (54 x 8 grooved) with the step faces 0.33 %, 2.3-2.4 % and 3.0-7.4 %
+at 150-220 us; the cells-only 48 x 8 the same on the smooth bores and 6.4-9.2 % next to
+steps.  Before the full circle (-90 to 90 deg only) the pocket's side was not seen: the
+uniform default's worst there read 0.41 % instead of 1.06 %.
 
 Run: ``PYTHONPATH=. python benchmarks/bench_finite.py [--refresh]``
 """
@@ -121,7 +124,8 @@ C = 30e-6
 LD = 0.5
 EPS = (0.3, 0.6, 0.9)
 PSI = -50.0
-DIRS = tuple(sorted({float(d) for d in range(-90, 91, 15)} | {PSI}))
+# all round the bore: the pocket's side (120-165 deg) holds its worst errors
+DIRS = tuple(sorted({float(d) for d in range(-180, 180, 15)} | {PSI}))
 CACHE = Path(__file__).with_name("bench_finite_references.json")
 GOAL_US, GOAL_LOAD, GOAL_DEG, GOAL_TABLE_US = 1000.0, 0.2, 0.1, 50.0
 
@@ -222,10 +226,10 @@ def _load_att(F, Fr):
 def accuracy(refresh: bool) -> None:
     refs = references(refresh)
     print(f"\nevery bore, L/D = {LD}: force + Jacobian per call and the error against the "
-          f"converged film\n(load %, attitude deg; at -50 deg and the worst of -90..90 deg; "
+          f"converged film\n(load %, attitude deg; at -50 deg and the worst all round; "
           f"goals: <= {GOAL_US:.0f} us, <= {GOAL_LOAD} %, <= {GOAL_DEG} deg; table <= "
           f"{GOAL_TABLE_US:.0f} us)")
-    print(f"{'bore':18s} {'model':34s} {'F+J us':>7s} {'kinstr':>6s} "
+    print(f"{'bore':18s} {'model':42s} {'F+J us':>7s} {'kinstr':>6s} "
           + " ".join(f"{'eps ' + str(e) + ' -50/worst':>27s}" for e in EPS) + "  goal")
     states = _states()
     for kind in KINDS:
@@ -233,6 +237,9 @@ def accuracy(refresh: bool) -> None:
         models = [("gumbel default", bearing(kind), "gumbel"),
                   ("gumbel former default", bearing(kind, grid=(72, 16)), "gumbel"),
                   ("reynolds default", bearing(kind, cavitation="reynolds"), "reynolds_ref"),
+                  ("reynolds uniform", bearing(kind, grid=(144, 8), cavitation="reynolds",
+                                               quadrature="edges", extrapolation="richardson"),
+                   "reynolds_ref"),
                   ("reynolds", bearing(kind, grid=(216, 8), cavitation="reynolds",
                                        quadrature="edges", extrapolation="richardson"),
                    "reynolds_ref"),
@@ -252,6 +259,8 @@ def accuracy(refresh: bool) -> None:
                 name = f"{name} {brg.grid}"
             if getattr(brg, "cavitation", "") == "reynolds" and brg.extrapolation != "none":
                 name += " x"
+            if getattr(brg, "grading", 0.0):
+                name += f" graded {brg.grading:g}"
             fj = brg.jacobian_function
             s0 = _state(0.6, PSI)
             us = best_us(lambda fj=fj, s0=s0: fj(*s0))
@@ -266,7 +275,7 @@ def accuracy(refresh: bool) -> None:
             ok = us <= limit and worst[0] <= GOAL_LOAD and worst[1] <= GOAL_DEG
             plain_sx = isinstance(brg, rc.FiniteBearing) and brg.cavitation == "gumbel"
             kinstr = f"{fj.n_instructions() / 1e3:6.0f}" if plain_sx else "     -"
-            print(f"{kind:18s} {name:34s} {us:7.0f} {kinstr} "
+            print(f"{kind:18s} {name:42s} {us:7.0f} {kinstr} "
                   + " ".join(f"{c:>27s}" for c in cells)
                   + ("  met" if ok else "  not met"), flush=True)
         # the Swift-Stieber reference against the film on half its cells each way
