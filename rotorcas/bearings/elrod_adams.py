@@ -68,7 +68,7 @@ from ..compiled import fast
 from ..errors import ConvergenceError, ModelError
 from .active_set import until_settled
 from .geometry import Bore
-from .reynolds import FilmGrid, _axial, face_fields
+from .reynolds import FilmGrid, _axial, face_fields, uniform_cells
 
 __all__ = ["ElrodAdamsFilm", "FilmMarch", "FilmState", "FilmStep", "jfo_residual",
            "solve_split"]
@@ -354,6 +354,7 @@ class ElrodAdamsFilm:
     iterations: int = 50
 
     def __post_init__(self) -> None:
+        uniform_cells(self.grid, "the Elrod-Adams film")
         if not isinstance(self.iterations, int | np.integer) or self.iterations < 1:
             raise ModelError(f"iterations must be a positive integer, got {self.iterations!r}")
         if not math.isfinite(self.cavitation_pressure) or self.cavitation_pressure > 0.0:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import NamedTuple, cast
+from typing import Any, NamedTuple, cast
 
 import casadi as ca
 import numpy as np
@@ -21,6 +21,7 @@ from .reynolds import (
     ReynoldsFilm,
     film_grid,
     fits_grid,
+    grading_edges,
     guembel_force_sx,
     guembel_pressure_sx,
     reynolds_functions,
@@ -39,13 +40,15 @@ _DEFAULT_GRID = {"gumbel": (120, 12), "reynolds": (144, 8), "elrod-adams": (48, 
 # groove edges in the force, meets 0.2 % in load and 0.1 deg in attitude up to eps 0.9 on
 # every bore at 0.7-1.0 times the cost of the former default, plain 72 x 16
 # (benchmarks/bench_finite.py prints both)
-_DEFAULT_FILM = {"gumbel": {"extrapolation": "richardson", "quadrature": "edges"},
-                 "reynolds": {"extrapolation": "richardson", "quadrature": "edges"}}
+_DEFAULT_FILM: dict[str, dict[str, Any]] = {
+    "gumbel": {"extrapolation": "richardson", "quadrature": "edges"},
+    "reynolds": {"extrapolation": "richardson", "quadrature": "edges", "grading": 0.5}}
 # "reynolds": 144 x 8 with the step faces' pressures as unknowns and nodes of the force
 # ("edges"), extrapolated along x with 144 x 4 (whose active set starts the fine film's
-# iteration): 0.2 % and 0.1 deg up to eps 0.9 on the smooth bores within 1 ms, 6-7 times
-# closer next to steps and grooves than the former default, the plain 48 x 8 with the
-# same faces, at about 4 times its cost (benchmarks/bench_finite.py)
+# iteration), the cells graded towards the clearance jumps and groove edges (0.5 to 1.5
+# times the mean width; a bore without them keeps uniform cells): 0.2 % and 0.1 deg up to
+# eps 0.9 on the smooth bores within 1 ms, 0.17-0.21 % next to steps and grooves all round
+# the bore (0.44-1.06 % on uniform cells) at the same cost (benchmarks/bench_finite.py)
 
 
 class _PlannedFilm(NamedTuple):
@@ -144,18 +147,25 @@ class FiniteBearing(JournalBearing):
         cylindrical bore (eps 0.3-0.9), up to 1-1.3 % and 0.34 deg on the lobed bores and
         1.7-5.5 % and 0.85 deg on the pocket, offset-halves and grooved bores
         (``benchmarks/bench_finite.py``, ``benchmarks/bench_finite_grids.py``).  For
-        "reynolds" (L/D 0.5, journal directions -90 to 90 deg by 15, eps 0.3-0.9, against
-        the same film on 432 x 24, itself within 0.01-0.19 % of 216 x 24): the default
+        "reynolds" (L/D 0.5, journal directions all round the bore by 15 deg, eps 0.3-0.9,
+        against the same film on 432 x 24 with uniform cells, itself within 0.01-0.04 % of
+        216 x 24 on the smooth bores and 0.16-0.19 % next to steps and grooves): the default
         (144, 8) extrapolated along x within 0.04 % and 0.006 deg on the cylindrical bore
-        and 0.12-0.13 % and 0.035 deg on the lobed and elliptical ones (the issue's goal,
-        0.2 % and 0.1 deg at 1 ms up to eps 0.9, met there), up to 0.41-0.46 % and 0.09 deg
-        next to the steps and grooves of the pocket, offset-halves and grooved bores at eps
-        0.9 (0.11 % up to eps 0.6), at 0.68-0.80 ms for force + Jacobian; ``grid=(216, 8)``
-        with the same options within 0.17-0.20 % there at 1.1-1.3 ms.  The former default,
-        ``grid=(48, 8), quadrature="edges"``: 0.33 %, 2.3-2.4 % and 2.6-3.3 % (0.1, 0.36-0.42
-        and 0.53-1.0 deg) at 0.19-0.22 ms; the cells-only (48, 8) the same on the smooth bores and
-        5-9 % next to steps and grooves; the edge film ``grid=(72, 8), quadrature="edges",
-        extrapolation="richardson"`` 0.04 %, 0.77-0.80 % and 1.6-2.1 % at 0.28-0.40 ms.
+        and 0.12-0.13 % and 0.037 deg on the lobed and elliptical ones; on a bore with
+        clearance jumps or grooves its cells are graded towards them (``grading=0.5``):
+        0.17-0.18 % and 0.06 deg on the offset-halves and offset-lobe bores, the issue's
+        goal (0.2 % and 0.1 deg at 1 ms up to eps 0.9) met there too, and 0.21 % with 0.04
+        deg next to the grooves (eps 0.9) and 0.21 % with 0.16 deg with the journal towards
+        the pocket (eps 0.3, 135 deg), just short of it, at 0.60-0.80 ms for force +
+        Jacobian; on uniform cells ``grid=(144, 8), quadrature="edges",
+        extrapolation="richardson"`` (the default before) 0.44-0.46 % there and 1.06 % with
+        0.37 deg at the pocket's dam (eps 0.9, 150 deg); ``grid=(216, 8)`` with uniform cells
+        0.18-0.20 % at 0.95-1.4 ms.  The former default,
+        ``grid=(48, 8), quadrature="edges"``: 0.33 % (cylindrical), 2.3-2.4 % (lobed and
+        elliptical) and 3.0-7.4 % (pocket, offset-halves, grooves) at 0.15-0.22 ms; the
+        cells-only (48, 8) the same on the smooth bores and 6.4-9.2 % next to steps; the
+        edge film ``grid=(72, 8), quadrature="edges", extrapolation="richardson"`` 0.04 %,
+        0.77-0.80 % and 1.7-3.6 % at 0.27-0.38 ms.
         Around the bore the Swift-Stieber error is second order but irregular (the film's
         ends fall anywhere among the cells; :mod:`rotorcas.bearings.reynolds`), so the goal
         needs cells, not a Richardson step.
@@ -230,6 +240,18 @@ class FiniteBearing(JournalBearing):
         ends there the cells-only scheme puts its end at the far cell's centre, first order
         (5.5 % of the load at 48 cells with the journal towards the pocket at eps 0.3;
         "edges" 1.5 %, order 2 with the film's other end's irregular share).
+    grading : float, optional
+        "reynolds" only, in [0, 1): cells graded towards the clearance jumps (pocket edges,
+        offset halves and lobes) and the groove edges, where a thin film meets a step and
+        the pressure is steepest: each arc between two of them keeps its cells, those next
+        to the edges ``1 - grading`` times the mean width and those half-way ``1 + grading``
+        times, smoothly (:func:`~rotorcas.bearings.reynolds.film_grid`; the scheme stays
+        second order).  Default 0.5 for the default film on a bore with such edges, 0
+        (uniform) otherwise and with a given grid; a bore without them (cylindrical,
+        three-lobe, elliptical) keeps uniform cells whatever it is, and one whose largest
+        jump is below a tenth of the clearance takes that share of it (the force moves
+        continuously with a bore parameter that takes a jump to zero).  ``grid_error``
+        refines the same map.
 
     Examples
     --------
@@ -257,6 +279,11 @@ class FiniteBearing(JournalBearing):
     lcp_iterations: int | None = param(
         None, kind=INT, help="reynolds and elrod-adams: active-set iterations unrolled "
                              "(default max(8, n_theta // 3))")
+    grading: float | None = param(
+        None, kind=NUM, help="reynolds: cells graded towards the clearance jumps and groove "
+                             "edges, in [0, 1): the cells there are 1 - grading times the "
+                             "mean width (default 0.5 on the default grid of a bore with "
+                             "jumps or grooves, else 0: uniform)")
     cavitation_pressure: float | None = param(
         None, kind=NUM, unit="Pa",
         help="elrod-adams: gauge pressure of the cavitated film, at or below the ambient at "
@@ -286,6 +313,7 @@ class FiniteBearing(JournalBearing):
         if self.quadrature is None:
             object.__setattr__(self, "quadrature", default["quadrature"] if default else "centres")
         choice("quadrature", cast(str, self.quadrature), QUADRATURE)
+        self._resolve_grading(default)
         if self.cavitation == "elrod-adams" and (self.quadrature != "centres"
                                                  or self.extrapolation != "none"):
             raise ModelError(
@@ -344,6 +372,24 @@ class FiniteBearing(JournalBearing):
                     f"got grid={fmt(self.grid)}, e.g. grid=(48, 8)")
             film_grid(self.bore, n_theta // 2, n_axial // 2)  # the half must fit the bore
 
+    def _resolve_grading(self, default: dict[str, Any] | None) -> None:
+        """``grading``: given, in [0, 1) and for "reynolds" only; by default that of the
+        default film on a bore with clearance jumps or grooves, else 0 (uniform cells)."""
+        grading = self.grading
+        if grading is None:
+            grading = default.get("grading", 0.0) if default else 0.0
+            grading = grading if grading_edges(self.bore) else 0.0
+        if (isinstance(grading, bool)
+                or not isinstance(grading, int | float | np.integer | np.floating)
+                or not 0.0 <= float(grading) < 1.0):
+            raise ModelError(f"grading must be a number in [0, 1), got {fmt(grading)}")
+        if grading and self.cavitation != "reynolds":
+            raise ModelError(
+                f"grading={fmt(grading)} applies to cavitation='reynolds' only (the Guembel "
+                f"film's sine-mode solve and the Elrod-Adams film take uniform cells): "
+                f"leave it out or 0")
+        object.__setattr__(self, "grading", float(grading))
+
     def _default_grid(self) -> tuple[int, int]:
         """The default grid; for a bore with grooves the next n_theta up that puts a face
         on every groove edge (a multiple of 18 for the default 20-deg grooves: 144 for
@@ -375,7 +421,7 @@ class FiniteBearing(JournalBearing):
     def film_grid(self) -> FilmGrid:
         """Cell centres and faces around the bore, axial intervals."""
         n_theta, n_axial = cast(tuple[int, int], self.grid)  # set in __post_init__
-        return film_grid(self.bore, n_theta, n_axial)
+        return film_grid(self.bore, n_theta, n_axial, cast(float, self.grading))
 
     @cached_property
     def _reynolds_films(self) -> list[_PlannedFilm]:
@@ -397,10 +443,10 @@ class FiniteBearing(JournalBearing):
 
         if self.extrapolation != "richardson":
             return [_PlannedFilm(film(g, None), None, 1)]
-        half_x = film_grid(self.bore, n, na // 2)
+        half_x = film_grid(self.bore, n, na // 2, cast(float, self.grading))
         if n % 2 or n // 2 < 12 or not fits_grid(self.bore, n // 2):
             return [_PlannedFilm(film(g, "x"), 1, 4), _PlannedFilm(film(half_x, None), None, -1)]
-        coarse = film_grid(self.bore, n // 2, na // 2)
+        coarse = film_grid(self.bore, n // 2, na // 2, cast(float, self.grading))
         return [_PlannedFilm(film(g, "x"), 1, 4), _PlannedFilm(film(half_x, "theta"), 2, -1),
                 _PlannedFilm(film(coarse, None), None, 0)]
 
@@ -607,8 +653,10 @@ class FiniteBearing(JournalBearing):
         range.  For "reynolds" (order 2 with ``quadrature="edges"``, 1 with "centres") the
         film's ends fall anywhere among the cells and the error is not monotone in the grid:
         the estimate is an indication, not a bound.  On the default, (144, 8) extrapolated
-        along x, against (288, 16), on every bore at 13 states (eps 0.3-0.9, directions -90 to
-        90 deg) at L/D 0.5, it was 0.76-1.66 times the error against 432 x 24 (median 1.19);
+        along x (graded next to steps and grooves), against (288, 16), on every bore at 25
+        states (eps 0.3-0.9, directions all round) at L/D 0.5, it was 0.45-2.68 times the
+        error against 432 x 24 (median 1.17; 0.76-1.66 on 13 states from -90 to 90 deg on
+        uniform cells);
         on the former default (48, 8) with the step faces, against (24, 4), 0.4-6 times
         (median 1.0-1.6; 0.1 of it at worst on the offset lobes); on the edge film (72, 8)
         extrapolated along x, against (144, 16), 0.6-3.3 times (median 1.1-1.3).

@@ -19,9 +19,10 @@ Discretisation
 --------------
 Finite volumes in theta: ``n_theta`` cells, faces at ``theta_0 + k dtheta`` with ``theta_0`` the
 start of the bore's first arc, so that every step of h0 (pocket edges, lobe joints) lies on a
-face.  The flux through a face, ``q = 6 Omega H - H^3 dP/dtheta``, is taken from either side
-(``H_L``, ``H_R`` the one-sided film thicknesses at the face) with continuity of pressure and
-flux, which eliminates the face pressure and gives
+face (uniform cells; graded ones below).  The flux through a face,
+``q = 6 Omega H - H^3 dP/dtheta``, is taken from either side (``H_L``, ``H_R`` the one-sided
+film thicknesses at the face) with continuity of pressure and flux, which eliminates the
+face pressure and gives
 
     q = -k (P_R - P_L)/dtheta + 6 Omega H*,   k = 2/(H_L^-3 + H_R^-3),
     H* = (H_L^-2 + H_R^-2)/(H_L^-3 + H_R^-3):
@@ -32,6 +33,22 @@ between a land cell and a groove cell takes the groove's pressure at the face, h
 from the land cell's centre: ``k = 2 H^3``, ``H* = H`` of the land side (the limit of the
 formula above for an infinitely deep groove).
 Central differences in x on ``n_axial`` intervals.  The scheme is second order in both.
+
+Graded cells (Swift-Stieber only, ``film_grid(grading=...)``, the default film's 0.5 on a
+bore with clearance jumps or grooves): each arc between two jumps or groove edges keeps its
+cells, their faces placed by a smooth map that makes the cells next to the edges
+``1 - grading`` times the mean width ``dtheta`` and those half-way ``1 + grading`` times
+(a groove's own cells uniform).  With the cell widths ``w = r dtheta`` and the centres
+mid-cell, the half cells ``r_L dtheta / 2`` and ``r_R dtheta / 2`` on either side of a face
+give the same Rayleigh-step flux with ``k = 2/(r_L H_L^-3 + r_R H_R^-3)`` and
+``H* = (r_L H_L^-2 + r_R H_R^-2)/(r_L H_L^-3 + r_R H_R^-3)``, the axial term and the
+squeeze source of a cell scale with its ``r``, and the half-cell conductance to a step
+face or groove is ``2 H^3 / r``: the matrix stays a symmetric M-matrix, and on uniform cells
+(``r = 1``) every entry is the uniform scheme's, bit for bit.  The widths vary smoothly, so
+the scheme stays second order (observed 1.99 at an offset-halves step and 1.8 at a groove
+edge, eps 0.9, 72 to 576 cells); the cells it takes from mid-land, where the pressure is
+smooth, resolve the steep pressure next to a step or groove edge that a thin film meets at
+high eccentricity (``benchmarks/bench_finite.py``).
 
 Force
 -----
@@ -138,7 +155,13 @@ issue 25, item 5):
   0.26 % from 48 to 96 cells) and a Richardson step around the bore cancelled it (within
   0.14 % on the smooth bores at 72 x 8 with 48 x 8).  In this MX form it cost 5-7 times a
   plain film per cell, and the plain film on 144 x 8 (extrapolated along x) was as close for
-  less, so it is not in the package.
+  less, so it is not in the package;
+- next to a step or groove edge that a thin film meets at high eccentricity (the pocket's
+  dam, eps 0.9: 1.06 % on 144 uniform cells; offset halves and grooves 0.44-0.46 %), a
+  pressure too steep for the cells: the graded cells (above) take it to 0.13-0.21 %.  A
+  Richardson step around the bore there too, ``(5 F_(144, 8) - F_(144, 4) - F_(72, 8)) / 3``
+  (tried in issue 25), took the offset-halves bore to 0.02-0.11 % but the pocket's side to
+  0.97-1.23 % (72 cells too coarse for the regular error there), so it is not used.
 """
 
 from __future__ import annotations
@@ -154,9 +177,9 @@ from ..errors import ModelError
 from .active_set import until_settled
 from .geometry import TWO_PI, Bore
 
-__all__ = ["FilmGrid", "ReynoldsFilm", "face_fields", "film_grid", "fits_grid",
+__all__ = ["FilmGrid", "ReynoldsFilm", "face_fields", "film_grid", "fits_grid", "grading_edges",
            "guembel_force_sx", "guembel_pressure_sx", "prolong_along_x", "prolong_around",
-           "reynolds_functions", "step_faces", "system_sx"]
+           "reynolds_functions", "step_faces", "system_sx", "uniform_cells"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -168,7 +191,7 @@ class FilmGrid:
     n_theta, n_axial : int
         Cells around the bore and intervals along the length.
     dtheta : float
-        Cell width, rad.
+        Mean cell width ``2 pi / n_theta``, rad (every cell's on a uniform grid).
     centres, faces : ndarray
         Cell-centre angles (n_theta) and the angle of face i + 1/2 (n_theta), rad.
     arc_centre, arc_left, arc_right : ndarray of int
@@ -176,6 +199,9 @@ class FilmGrid:
     groove : ndarray of bool
         Cells inside a supply groove (pressure prescribed); all False but for an
         axial-groove bore.
+    ratios : ndarray
+        Each cell's width over ``dtheta`` (all 1 on a uniform grid; see :func:`film_grid`'s
+        ``grading``); ``dtheta`` is then the mean width, ``2 pi / n_theta``.
     """
 
     n_theta: int
@@ -187,11 +213,38 @@ class FilmGrid:
     arc_left: np.ndarray
     arc_right: np.ndarray
     groove: np.ndarray
+    ratios: np.ndarray
+
+    @property
+    def graded(self) -> bool:
+        """Whether the cells differ in width."""
+        return bool(np.any(self.ratios != 1.0))
 
 
-def film_grid(bore: Bore, n_theta: int, n_axial: int) -> FilmGrid:
+def uniform_cells(grid: FilmGrid, what: str) -> None:
+    """Raise ModelError if ``grid`` is graded: ``what`` (the Guembel and Elrod-Adams films)
+    takes uniform cells only."""
+    if grid.graded:
+        raise ModelError(f"{what} takes uniform cells: build its grid with grading=0 (graded "
+                         f"cells serve the Swift-Stieber film, cavitation='reynolds')")
+
+
+def film_grid(bore: Bore, n_theta: int, n_axial: int, grading: float = 0.0) -> FilmGrid:
     """The grid for ``bore``; raises ModelError if a step of h0 or a groove edge misses the
-    cell faces."""
+    cell faces.
+
+    ``grading`` in [0, 1): cells graded towards the steps of h0 and the groove edges (the
+    clearance jumps, not the lobe joints where only its slope jumps).  Each arc between two
+    such edges keeps the cells a uniform grid gives it (a groove's, which hold its pressure,
+    uniform), with its faces at
+    ``theta = e + L s(k / n)``, ``s(u) = u - grading sin(2 pi u) / (2 pi)``, so that the
+    cells next to the edges are ``1 - grading`` times the mean width and those half-way
+    ``1 + grading`` times, the widths varying smoothly (the second-order scheme stays second
+    order) and the same map refined by any grid with more cells; a bore without such edges
+    keeps the uniform grid.  A bore whose largest jump is below a tenth of the reference
+    clearance takes that share of ``grading`` (:func:`_grading_share`): the faces move
+    continuously with a bore parameter that takes the jump to zero, and so does the force.
+    """
     origin = bore.arcs[0].start
     dth = TWO_PI / n_theta
     for edge in bore.edges:
@@ -206,8 +259,27 @@ def film_grid(bore: Bore, n_theta: int, n_axial: int) -> FilmGrid:
                 f"multiple of 36 the default 20-deg grooves; fits_grid() of "
                 f"rotorcas.bearings.reynolds tells whether an n_theta fits)"
             )
-    faces = origin + dth * np.arange(1, n_theta + 1)
-    centres = origin + dth * (np.arange(n_theta) + 0.5)
+    if not 0.0 <= grading < 1.0:
+        raise ModelError(f"grading must be in [0, 1), got {grading!r}")
+    knots = sorted({round(((e - origin) % TWO_PI) / dth) % n_theta for e in grading_edges(bore)})
+    grading *= _grading_share(bore)
+    if grading == 0.0 or not knots:
+        faces = origin + dth * np.arange(1, n_theta + 1)
+        centres = origin + dth * (np.arange(n_theta) + 0.5)
+        ratios = np.ones(n_theta)
+    else:  # each arc between two knots (face indices k: the face at origin + k dth)
+        at = np.empty(n_theta + 1)
+        for a, b in zip(knots, [*knots[1:], knots[0] + n_theta], strict=True):
+            u = np.arange(b - a + 1) / (b - a)
+            middle = origin + dth * 0.5 * (a + b)  # a groove's cells hold its pressure:
+            in_groove = bore.arc_index(middle % TWO_PI) in bore.grooves  # left uniform
+            vals = a + (b - a) * (u if in_groove else _graded(u, grading))
+            for i, v in zip(range(a, b + 1), vals, strict=True):
+                at[i % n_theta] = v - n_theta * (i // n_theta)
+        at[n_theta] = at[0] + n_theta
+        # faces[i] is face i + 1/2, the right face of cell i (cell i from at[i] to at[i + 1])
+        lo, hi = origin + dth * at[:-1], origin + dth * at[1:]
+        faces, centres, ratios = hi, 0.5 * (lo + hi), (at[1:] - at[:-1])
     tiny = 1e-6 * dth
     return FilmGrid(
         n_theta=n_theta,
@@ -220,7 +292,34 @@ def film_grid(bore: Bore, n_theta: int, n_axial: int) -> FilmGrid:
         arc_right=np.array([bore.arc_index((t + tiny) % TWO_PI) for t in faces]),
         groove=np.array([bore.arc_index(t % TWO_PI) in bore.grooves for t in centres],
                         dtype=bool),
+        ratios=ratios,
     )
+
+
+def _graded(u: np.ndarray, grading: float) -> np.ndarray:
+    """The faces' positions in an arc between two edges, ``u`` in [0, 1] uniform."""
+    return u - grading * np.sin(TWO_PI * u) / TWO_PI
+
+
+def _grading_share(bore: Bore) -> float:
+    """The share of the grading a bore takes: 1 with a groove or a clearance jump of at least
+    a tenth of the reference clearance, the largest jump over that below it, so that the
+    grid, and the force, move continuously with a bore parameter that takes a jump to zero
+    (a lobe offset to 0.5, a pocket's depth to 0)."""
+    if bore.grooves:
+        return 1.0
+    jumps = [abs(st.h0_after - st.h0_before) for st in bore.steps]
+    return min(1.0, max(jumps, default=0.0) / (0.1 * bore.reference_clearance))
+
+
+def grading_edges(bore: Bore) -> list[float]:
+    """The angles where the clearance jumps (steps of h0) or a groove starts or ends."""
+    out = [st.angle for st in bore.steps
+           if abs(st.h0_after - st.h0_before) > 1e-9 * bore.reference_clearance]
+    for i in bore.grooves:
+        a = bore.arcs[i]
+        out += [a.start, a.start + a.extent]
+    return out
 
 
 def fits_grid(bore: Bore, n_theta: int) -> bool:
@@ -268,16 +367,19 @@ def face_fields(bore: Bore, g: FilmGrid, y, z):
     Hc = _thickness(bore, g.arc_centre, g.centres, y, z)
     k, hs = [], []
     n = g.n_theta
+    r = [float(v) for v in g.ratios]  # cell widths over dtheta (1 on a uniform grid)
     for i, (hl, hr) in enumerate(zip(HL, HR, strict=True)):
-        # face i + 1/2 between cells i and i + 1; a groove on one side: its pressure sits at
-        # the face, half a cell from the land cell's centre
+        # face i + 1/2 between cells i and i + 1 (half widths r_i, r_(i+1) dtheta / 2); a
+        # groove on one side: its pressure sits at the face, half a cell from the land
+        # cell's centre
+        rl, rr = r[i], r[(i + 1) % n]
         gl, gr = bool(g.groove[i]), bool(g.groove[(i + 1) % n])
         if gl != gr:
             h = hr if gl else hl
-            k.append(2.0 * h**3)
+            k.append(2.0 * h**3 / (rr if gl else rl))
             hs.append(h)
             continue
-        il3, ir3 = 1.0 / hl**3, 1.0 / hr**3
+        il3, ir3 = rl / hl**3, rr / hr**3
         k.append(2.0 / (il3 + ir3))
         hs.append((il3 * hl + ir3 * hr) / (il3 + ir3))
     return k, hs, Hc
@@ -378,6 +480,7 @@ def _face_pressures(bore: Bore, g: FilmGrid, y, z, speed, supply: float = 0.0):
     From the flux through the face seen from the left cell, ``q = 6 Omega H_L - H_L^3 (P_f -
     P_i) / (dtheta / 2)``, and the face flux of the module notes:
     ``alpha = H_L^-3 / (H_L^-3 + H_R^-3)``, ``beta = 3 Omega dtheta (H_L - H*) / H_L^3``."""
+    uniform_cells(g, "the Guembel film's face pressures")
     out = {}
     n = g.n_theta
     for i in _edge_faces(bore, g):
@@ -406,13 +509,18 @@ def _nodes_round(g: FilmGrid, faces) -> tuple[list[float], list[float]]:
     where ``i in faces``: their angles and the lengths of the segments from each node to
     the next (rad)."""
     angles, lengths = [], []
-    for i in range(g.n_theta):
+    n = g.n_theta
+    for i in range(n):
         angles.append(float(g.centres[i]))
+        # the centre is mid-cell: half of each of cells i and i + 1 to the next centre
+        right, left = 0.5 * g.dtheta * g.ratios[i], 0.5 * g.dtheta * g.ratios[(i + 1) % n]
         if i in faces:
             angles.append(float(g.faces[i]))
-            lengths += [0.5 * g.dtheta, 0.5 * g.dtheta]
-        else:
+            lengths += [float(right), float(left)]
+        elif g.ratios[i] == g.ratios[(i + 1) % n] == 1.0:
             lengths.append(g.dtheta)
+        else:
+            lengths.append(float(right + left))
     return angles, lengths
 
 
@@ -442,6 +550,7 @@ def _guembel_columns(bore: Bore, grid: FilmGrid, radius: float, length: float, y
     """Full-film nodal pressures P (dimensionless), SX of shape (n_theta, n_axial/2) at the
     cell centres and the axial nodes j = 1..n_axial/2, by the exact sine-mode solve, and the
     nodes' weights along x; ``P = supply`` on groove cells."""
+    uniform_cells(grid, "the Guembel film")
     k, h3, src = _coefficients(bore, grid, y, z, ydot, zdot, speed)
     n = grid.n_theta
     gr = [bool(v) for v in grid.groove]
@@ -545,6 +654,7 @@ def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, yd
     HL = _thickness(bore, grid.arc_left, grid.faces, y, z)
     HR = _thickness(bore, grid.arc_right, grid.faces, y, z)
     rho = radius**2 * grid.dtheta**2 / (length / grid.n_axial) ** 2
+    ratio = [float(v) for v in grid.ratios]  # each cell's width over dtheta
     rows, cols, vals, f = [], [], [], []
 
     def entry(r, c, v):
@@ -561,17 +671,17 @@ def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, yd
                 entry(r, r, 1.0)
                 f.append(supply)
                 continue
-            ax = rho * h3[i]
+            ax = rho * ratio[i] * h3[i]
             # the mid-plane node (j = m) mirrors j = m - 1 and couples twice to it; its
             # equation is halved, which keeps A symmetric (positive definite)
             half = 0.5 if j == m else 1.0
             diag = 2.0 * ax
-            fr = -half * 12.0 * ht * grid.dtheta**2
+            fr = -half * 12.0 * ht * grid.dtheta**2 * ratio[i]
             # each face: its conductance, Couette thickness and the node across it
             for face, nb, sign in ((right, (i + 1) % n, 1.0), (left, left, -1.0)):
                 if face in at_face:  # the step face's own pressure, half a cell away
                     h = HL[face] if sign > 0 else HR[face]
-                    kk, hstar, col = 2.0 * h**3, h, (n + at_face[face]) * m + j - 1
+                    kk, hstar, col = 2.0 * h**3 / ratio[i], h, (n + at_face[face]) * m + j - 1
                 else:
                     kk, hstar, col = k[face], hs[face], nb * m + j - 1
                 fr = fr - half * sign * 6.0 * speed * hstar * grid.dtheta
@@ -587,7 +697,7 @@ def system_sx(bore: Bore, grid: FilmGrid, radius: float, length: float, y, z, yd
                 entry(r, r + 1, -ax)
             f.append(fr)
     for i, q in at_face.items():
-        a, b = 2.0 * HL[i] ** 3, 2.0 * HR[i] ** 3
+        a, b = 2.0 * HL[i] ** 3 / ratio[i], 2.0 * HR[i] ** 3 / ratio[(i + 1) % n]
         for j in range(1, m + 1):
             half = 0.5 if j == m else 1.0  # as the cells' mid-plane rows, for symmetry
             r = (n + q) * m + j - 1
@@ -784,7 +894,8 @@ def _force_weights(bore: Bore, g: FilmGrid, on_faces: list[int], weights, scale:
         n, m = g.n_theta, g.n_axial // 2
         wmat = ca.DM(np.outer(weights, np.ones(n)))
         cells = ca.reshape(P, m, n) * wmat  # column i holds P[i, 1..m]
-        cos_c, sin_c = ca.DM(np.cos(g.centres)), ca.DM(np.sin(g.centres))
+        cos_c = ca.DM(np.cos(g.centres) * g.ratios)  # each centre's cell width / dtheta
+        sin_c = ca.DM(np.sin(g.centres) * g.ratios)
         F = -scale * g.dtheta * ca.vertcat(ca.sum1(ca.mtimes(cells, cos_c)),
                                            ca.sum1(ca.mtimes(cells, sin_c)))
     affine = ca.Function("film_force_weights", [P], [ca.jacobian(F, P), F])

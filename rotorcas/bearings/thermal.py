@@ -350,6 +350,8 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
     g = brg.film_grid
     n, m = g.n_theta, g.n_axial
     dx, dth = L / m, g.dtheta
+    r = np.asarray(g.ratios, dtype=float)  # each cell's width over dth (1: uniform cells)
+    r_next = np.roll(r, -1)
     groove = np.asarray(g.groove, dtype=bool)
     h = np.array([_thickness(bore.arcs[a], y, z, t) for a, t in zip(g.arc_centre, theta,
                                                                       strict=True)])
@@ -370,10 +372,13 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
     hl = np.array([_thickness(bore.arcs[g.arc_left[i]], y, z, g.faces[i]) for i in steps])
     hr = np.array([_thickness(bore.arcs[g.arc_right[i]], y, z, g.faces[i]) for i in steps])
     # the cells-only film's own flux through a step face (the Rayleigh step's, module notes
-    # of reynolds): conductance h_k^3 = 2 / (h_L^-3 + h_R^-3), Couette thickness h*
+    # of reynolds): conductance h_k^3 = (r_L + r_R) / (r_L h_L^-3 + r_R h_R^-3) over the
+    # centres' distance, Couette thickness h* (r the half cells' widths, 1 on uniform cells)
     h3k, hstar = np.asarray(hf, dtype=float) ** 3, np.asarray(hf, dtype=float).copy()
-    h3k[steps] = 2.0 / (hl**-3 + hr**-3)
-    hstar[steps] = (hl**-2 + hr**-2) / (hl**-3 + hr**-3)
+    rl, rr = r[steps], r_next[steps]
+    h3k[steps] = (rl + rr) / (rl * hl**-3 + rr * hr**-3)
+    hstar[steps] = (rl * hl**-2 + rr * hr**-2) / (rl * hl**-3 + rr * hr**-3)
+    gap = 0.5 * dth * (r + r_next)  # from centre i to centre i + 1
     # the film with the step faces' own pressures (its faces are the steps; none otherwise)
     faces, pface = brg.step_face_pressure(y, z, 0.0, 0.0, speed)
     if not faces.size:
@@ -384,7 +389,7 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
     fbar = pface @ w
     pois += 0.5 * float(np.sum(hl * (fbar - pbar[faces]) + hr * (pbar[(faces + 1) % n] - fbar)))
     dpdx = (4.0 * p[:, 1] - p[:, 2]) / (2.0 * dx)
-    side = 2.0 * float(np.sum((h**3 / (12.0 * eta) * dpdx * R * dth)[~groove]))
+    side = 2.0 * float(np.sum((h**3 / (12.0 * eta) * dpdx * R * dth * r)[~groove]))
     # recirculating flow per unit length at each axial node: ruptures and land-to-groove faces
     nxt = np.roll(np.arange(n), -1)
     swift = brg.cavitation == "reynolds"
@@ -402,7 +407,8 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
         rupture &= ~on_face
         q[j] = 0.5 * speed * R * float(np.sum(hstar[rupture]))
         if swift:
-            q[j] += float(np.sum(h3k[rupture] / (12.0 * eta * R) * col[rupture] / dth))
+            q[j] += float(np.sum(h3k[rupture] / (12.0 * eta * R) * col[rupture]
+                                 / gap[rupture]))
         # a step face with its own pressure: a film that ends on it (p = 0 there, whatever
         # the far cell holds) carries the film side's flux through its half cell; one that
         # crosses it and ends in the far cell, the far side's from the face
@@ -410,12 +416,13 @@ def film_heat_finite(brg: Any, y: float, z: float, speed: float) -> FilmHeat:
         ends = left & (pface[:, j] <= 0.0)
         beyond = left & (pface[:, j] > 0.0) & (col[(faces + 1) % n] <= 0.0)
         q[j] += float(np.sum(0.5 * speed * R * hl[ends] + hl[ends] ** 3 / (12.0 * eta * R)
-                             * col[faces[ends]] / (0.5 * dth)))
+                             * col[faces[ends]] / (0.5 * dth * r[faces[ends]])))
         q[j] += float(np.sum(0.5 * speed * R * hr[beyond] + hr[beyond] ** 3
-                             / (12.0 * eta * R) * pface[beyond, j] / (0.5 * dth)))
+                             / (12.0 * eta * R) * pface[beyond, j]
+                             / (0.5 * dth * r_next[faces[beyond]])))
         q[j] += float(np.sum(0.5 * speed * R * hf[into]
                              - hf[into] ** 3 / (12.0 * eta * R) * (col[nxt][into] - col[into])
-                             / (0.5 * dth)))
+                             / (0.5 * dth * r[into])))
     q[0], q[m] = q[1], q[m - 1]  # p = 0 all round at the ends: the rupture's limit
     recirc = float(q @ w)
     if not np.any(p > 0.0):  # no pressurised film at all (centred, unloaded)

@@ -38,8 +38,22 @@ def state(eps, deg, squeeze=0.0):
 
 
 def films(brg, grid, iterations, nested=None):
-    return reynolds_functions(brg.bore, film_grid(brg.bore, *grid), brg.radius, brg.length,
-                              brg.viscosity, iterations, brg.supply, True, nested)
+    return reynolds_functions(brg.bore, film_grid(brg.bore, *grid, brg.grading), brg.radius,
+                              brg.length, brg.viscosity, iterations, brg.supply, True, nested)
+
+
+def assert_settles_sooner_on_the_same_film(nested, plain, exact, s, start):
+    """``nested`` (started from ``start``) settles within the bound at which ``plain`` (the
+    Guembel start, the same bound) has not, on the active set and pressures (cells and step
+    faces) of ``exact`` (the Guembel start with a bound it settles in), bit for bit."""
+    _, _, changes, violation = nested.state(*s, start)
+    assert float(changes) == 0 and float(violation) < 1e-9
+    assert float(plain.state(*s)[2]) > 0  # the Guembel start needs more updates
+    assert float(exact.state(*s)[2]) == 0
+    np.testing.assert_array_equal(np.asarray(nested.active(*s, start)),
+                                  np.asarray(exact.active(*s)))
+    for a, b in zip(nested.state(*s, start)[:2], exact.state(*s)[:2], strict=True):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
 
 
 def test_prolong_along_x_takes_every_second_node_and_either_neighbour_between():
@@ -90,40 +104,30 @@ def test_the_nested_start_settles_in_fewer_updates_on_the_same_film(kind, s):
     brg = bearing(kind, (144, 8))
     half = films(brg, (144, 4), 48)
     start = half.active(*s)
-    nested, plain, bound = films(brg, (144, 8), 5, "x"), films(brg, (144, 8), 5), 48
-    exact = films(brg, (144, 8), bound)
-    _, _, changes, violation = nested.state(*s, start)
-    assert float(changes) == 0 and float(violation) < 1e-9
-    assert float(plain.state(*s)[2]) > 0  # the Guembel start needs more than 5 updates
-    assert float(exact.state(*s)[2]) == 0
-    # the same active set, and so the same pressures, bit for bit
-    np.testing.assert_array_equal(np.asarray(nested.active(*s, start)),
-                                  np.asarray(exact.active(*s)))
-    for a, b in zip(nested.state(*s, start)[:2], exact.state(*s)[:2], strict=True):
-        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    assert_settles_sooner_on_the_same_film(
+        films(brg, (144, 8), 5, "x"), films(brg, (144, 8), 5), films(brg, (144, 8), 48), s,
+        start)
 
 
-@pytest.mark.parametrize(("kind", "s"), [("pocket", state(0.9, 40.0)),
-                                         ("offset-halves", state(0.6, -50.0, 0.2)),
-                                         ("axial-groove", state(0.9, 15.0)),
-                                         ("cylindrical", state(0.3, -70.0))])
-def test_the_start_from_half_the_cells_settles_in_fewer_updates_on_the_same_film(kind, s):
-    brg = bearing(kind, (144, 4))
+@pytest.mark.parametrize(("kind", "s", "grading"), [("pocket", state(0.9, 40.0), 0.0),
+                                                    ("pocket", state(0.9, 150.0), 0.5),
+                                                    ("offset-halves", state(0.6, -50.0, 0.2),
+                                                     0.0),
+                                                    ("axial-groove", state(0.9, 15.0), 0.5),
+                                                    ("cylindrical", state(0.3, -70.0), 0.0)])
+def test_the_start_from_half_the_cells_settles_in_fewer_updates_on_the_same_film(kind, s,
+                                                                                 grading):
+    """Uniform cells and cells graded towards the steps and grooves (the half grid the same
+    map on every second face)."""
+    brg = bearing(kind, (144, 4), grading=grading)
     coarse = films(brg, (72, 4), 48)
     assert len(step_faces(brg.bore, film_grid(brg.bore, 72, 4))) == len(
         step_faces(brg.bore, brg.film_grid))  # the same step faces on both grids
     start = coarse.active(*s)
     assert float(coarse.state(*s)[2]) == 0  # the start itself settled
-    nested, plain, exact = films(brg, (144, 4), 3, "theta"), films(brg, (144, 4), 3), films(
-        brg, (144, 4), 48)
-    _, _, changes, violation = nested.state(*s, start)
-    assert float(changes) == 0 and float(violation) < 1e-9
-    assert float(plain.state(*s)[2]) > 0  # the Guembel start needs more than 3 updates
-    assert float(exact.state(*s)[2]) == 0
-    np.testing.assert_array_equal(np.asarray(nested.active(*s, start)),
-                                  np.asarray(exact.active(*s)))
-    for a, b in zip(nested.state(*s, start)[:2], exact.state(*s)[:2], strict=True):
-        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    assert_settles_sooner_on_the_same_film(
+        films(brg, (144, 4), 3, "theta"), films(brg, (144, 4), 3), films(brg, (144, 4), 48), s,
+        start)
 
 
 def test_the_extrapolated_film_with_its_nested_start_has_its_exact_jacobian():

@@ -9,8 +9,9 @@ force continuous where the film's end moves onto or off a step (the former one-s
 switched by the far cell's state, jumped there by up to 3.5 % of the load); around the bore
 the error of the discrete obstacle problem is second order but irregular (the film's ends fall
 anywhere among the cells), so it is not extrapolated: the default film, 144 x 8 extrapolated
-along x, meets the issue's 0.2 % on the smooth bores and errs by 0.4-0.5 % next to steps and
-grooves (``benchmarks/bench_finite.py``).
+along x, meets the issue's 0.2 % on the smooth bores; next to steps and grooves its cells are
+graded towards them (``grading=0.5``), which brings its worst error all round the bore from
+0.44-1.06 % (uniform cells) to 0.17-0.21 % at the same cost (``benchmarks/bench_finite.py``).
 """
 
 from __future__ import annotations
@@ -20,11 +21,13 @@ import math
 
 import casadi as ca
 import numpy as np
+import pytest
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
 import rotorcas as rc
-from rotorcas.bearings.reynolds import step_faces, system_sx
+from rotorcas.bearings import ElrodAdamsFilm
+from rotorcas.bearings.reynolds import film_grid, guembel_force_sx, step_faces, system_sx
 
 R, DELTA, ETA, SPEED = 0.01, 30e-6, 0.03, 500.0
 EDGES = {"quadrature": "edges"}
@@ -163,3 +166,143 @@ def test_the_default_and_the_coarser_films_against_the_extrapolated_fine_film():
             assert errors[48] < 0.5 * cells_only
             assert errors[72] < 0.25 * cells_only
             assert errors[144] < 0.05 * cells_only
+
+
+def test_the_graded_grid_keeps_its_faces_on_the_edges_and_refines_by_halving():
+    """``grading=0.5``: every clearance jump and groove edge is still a face, the widths sum
+    to the circle and run from 1 - 0.5 to 1 + 0.5 times the mean (the sine map's
+    ``1 - 0.5 cos(2 pi u)`` at the cells' midpoints, within its curvature's share; a
+    groove's own cells uniform), and the
+    grid on half the cells has every second face of the finer one (one map, refined), which
+    the start from half the cells and the grid-error estimate need; a bore without jumps
+    (the lobe joints have none) keeps uniform cells."""
+    for kind in ("pocket", "offset-halves", "three-lobe-offset", "axial-groove"):
+        brg = bearing(kind, (144, 8), grading=0.5, **EDGES)
+        fine, coarse = brg.film_grid, film_grid(brg.bore, 72, 8, 0.5)
+        assert fine.graded and coarse.graded
+        for edge in brg.bore.edges:  # every step and groove edge on a face, to round-off
+            gap = np.abs((fine.faces - edge + math.pi) % (2 * math.pi) - math.pi)
+            assert gap.min() < 1e-12
+        assert step_faces(brg.bore, fine) == [2 * i + 1 for i in step_faces(brg.bore, coarse)]
+        np.testing.assert_allclose(coarse.faces, fine.faces[1::2], rtol=0, atol=1e-12)
+        assert math.isclose(float(np.sum(fine.ratios)), 144.0, rel_tol=1e-12)
+        assert 0.49 < fine.ratios.min() < 0.55 and 1.45 < fine.ratios.max() <= 1.5
+        # the widths vary smoothly between film cells (a groove's, which hold its pressure,
+        # are uniform): neighbours within the map's slope over a cell, 0.5 x 2 pi / 48
+        land = ~fine.groove & ~np.roll(fine.groove, -1)
+        assert np.max(np.abs(np.roll(fine.ratios, -1) - fine.ratios)[land]) < 0.07
+        np.testing.assert_allclose(fine.ratios[fine.groove], 1.0, rtol=0, atol=1e-12)
+    for kind in ("cylindrical", "three-lobe", "elliptical"):
+        brg = bearing(kind, (144, 8), grading=0.5, **EDGES)
+        assert not brg.film_grid.graded
+        assert bearing(kind).grading == 0.0
+    assert bearing("pocket").grading == 0.5 and bearing("pocket", (144, 8)).grading == 0.0
+
+
+def test_the_graded_film_stays_second_order():
+    """On the graded grid the scheme keeps its order where its error is regular (4 axial
+    intervals on every grid, so the axial error is common and cancels in the differences):
+    observed 1.99 and 1.99 on the offset-halves bore at eps 0.9 (journal at 30 deg), 1.83
+    and 1.80 next to a groove edge at eps 0.9 (15 deg), from 72 to 576 cells (uniform: 1.91
+    and 1.98, 2.13 and 2.02)."""
+    for kind, state in (("offset-halves", at(0.9, 30.0)), ("axial-groove", at(0.9, 15.0))):
+        extra = {"supply_pressure": 1e5} if kind == "axial-groove" else {}
+        forces = [bearing(kind, (n, 4), grading=0.5, lcp_iterations=150, **EDGES,
+                          **extra).force(*state) for n in (72, 144, 288)]
+        assert 1.6 < orders(forces)[0] < 2.4, kind
+
+
+def test_the_graded_default_next_to_steps_and_grooves():
+    """Where the uniform default erred most (all round the bore, eps 0.3-0.9, L/D 0.5): the
+    journal at the pocket's dam (eps 0.9, 150 deg), towards the pocket (eps 0.3, 135 deg),
+    at an offset-halves step (eps 0.9, 30 deg) and at a groove edge (eps 0.9, 15 deg),
+    against the graded film on 288 x 16 (extrapolated along x with 288 x 8), whose own
+    error, order 2, is about a third of its difference ``d`` from the same film on 144 x 16.
+    The default within the issue's 0.2 % and 0.1 deg plus that (measured 0.157-0.191 % and
+    0.017-0.084 deg, d 0.14-0.19 %), and at least twice as close as on uniform cells where
+    those erred most (measured 6.9, 2.6 and 2.9 times: 1.09 %, 0.44 % and 0.46 %)."""
+    ss = dict(extrapolation="richardson", lcp_iterations=150, grading=0.5, **EDGES)
+    cases = (("pocket", at(0.9, 150.0), True), ("pocket", at(0.3, 135.0), False),
+             ("offset-halves", at(0.9, 30.0), True), ("axial-groove", at(0.9, 15.0), True))
+    for kind, state, far in cases:
+        extra = {"supply_pressure": 1e5} if kind == "axial-groove" else {}
+        ref = bearing(kind, (288, 16), **ss, **extra).force(*state)
+        d_load, d_att = load_attitude(bearing(kind, (144, 16), **ss, **extra).force(*state),
+                                      ref)
+        default = bearing(kind, **extra)
+        assert (default.grid, default.grading) == ((144, 8), 0.5)
+        load, att = load_attitude(default.force(*state), ref)
+        assert load < 2e-3 + d_load / 3.0 and att < 0.1 + d_att / 3.0, kind
+        if far:
+            uniform = bearing(kind, **extra, grading=0.0)
+            assert load < 0.5 * load_attitude(uniform.force(*state), ref)[0], kind
+
+
+def test_what_grading_refuses():
+    with pytest.raises(rc.ModelError, match=r"grading must be a number in \[0, 1\)"):
+        bearing("pocket", grading=1.0)
+    with pytest.raises(rc.ModelError, match=r"grading must be a number in \[0, 1\)"):
+        bearing("pocket", grading=True)
+    for cavitation in ("gumbel", "elrod-adams"):
+        with pytest.raises(rc.ModelError, match="applies to cavitation='reynolds' only"):
+            rc.FiniteBearing("axial-groove", length=0.01, diameter=2 * R, clearance=DELTA,
+                             viscosity=ETA, cavitation=cavitation, grading=0.5,
+                             supply_pressure=1e5)
+    with pytest.raises(rc.ModelError, match=r"grading must be in \[0, 1\)"):
+        film_grid(bearing("pocket").bore, 144, 8, -0.1)
+
+
+def test_the_graded_and_the_uniform_film_tend_to_one_limit():
+    """Graded cells change the discretisation, not the equation: with the journal moving
+    (wedge and squeeze), the graded film on 288 cells and the uniform one on 1152 (4 axial
+    intervals on both, their axial error common) agree within twice the sum of their
+    estimated errors, each a third of its difference from the same film on half the cells
+    (order 2): measured 2.0-2.5e-4 of the load against bounds of 5.4-6.3e-4 on the pocket,
+    offset-halves and grooved bores.  A term that missed its cell's width (the axial term,
+    the squeeze source) moved the graded film's limit by 2-50 %."""
+    cases = (("pocket", (0.6, 150.0, 0.3)), ("offset-halves", (0.8, 30.0, -0.2)),
+             ("axial-groove", (0.7, 15.0, 0.2)))
+    for kind, (eps, deg, squeeze) in cases:
+        a = math.radians(deg)
+        state = (eps * DELTA * math.cos(a), eps * DELTA * math.sin(a),
+                 squeeze * DELTA * SPEED * math.cos(a + 1.0), 0.5 * squeeze * DELTA * SPEED,
+                 SPEED)
+        extra = {"supply_pressure": 1e5} if kind == "axial-groove" else {}
+
+        def force(n, grading, kind=kind, extra=extra, state=state):
+            return bearing(kind, (n, 4), grading=grading, lcp_iterations=200, **EDGES,
+                           **extra).force(*state)
+
+        g144, g288, u576, u1152 = force(144, 0.5), force(288, 0.5), force(576, 0.0), force(
+            1152, 0.0)
+        est = (np.linalg.norm(g144 - g288) + np.linalg.norm(u576 - u1152)) / 3.0
+        assert np.linalg.norm(g288 - u1152) < 2.0 * est, kind
+
+
+def test_the_grading_fades_with_a_vanishing_jump():
+    """A jump below a tenth of the clearance takes that share of the grading, so the force
+    moves continuously with a bore parameter that takes it to zero: a three-lobe bore's
+    lobe offset from 0.5 (no jumps: uniform cells) to 0.5 + 1e-7 moves the default film's
+    force by no more than on uniform cells (the step faces' own share, 2e-6 of the load at
+    eps 0.9) plus round-off; switched on in full it moved it by 0.18 %."""
+    state = at(0.9, -50.0)
+
+    def force(offset, **kw):
+        return bearing("three-lobe", lobe_offset=offset, **kw).force(*state)
+
+    graded = np.linalg.norm(force(0.5 + 1e-7) - force(0.5))
+    uniform = np.linalg.norm(force(0.5 + 1e-7, grading=0.0) - force(0.5, grading=0.0))
+    assert bearing("three-lobe", lobe_offset=0.5 + 1e-7).film_grid.ratios.min() > 0.999
+    assert graded < 2.0 * uniform + 1e-9 * np.linalg.norm(force(0.5))
+
+
+def test_the_guembel_and_elrod_adams_films_refuse_graded_cells():
+    brg = bearing("pocket")
+    graded = film_grid(brg.bore, 144, 8, 0.5)
+    y, z = at(0.6, 40.0)[:2]
+    with pytest.raises(rc.ModelError, match="the Guembel film takes uniform cells"):
+        guembel_force_sx(brg.bore, graded, R, brg.length, ETA, y, z, 0.0, 0.0, SPEED)
+    groove = rc.FiniteBearing("axial-groove", length=0.01, diameter=2 * R, clearance=DELTA,
+                              viscosity=ETA, cavitation="reynolds", supply_pressure=1e5)
+    with pytest.raises(rc.ModelError, match="the Elrod-Adams film takes uniform cells"):
+        ElrodAdamsFilm(groove.bore, groove.film_grid, R, groove.length, ETA, 1e5)

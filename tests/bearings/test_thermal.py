@@ -96,15 +96,18 @@ def test_finite_film_every_bore(cavitation):
 @pytest.mark.parametrize("kind", ["pocket", "offset-halves"])
 def test_swift_stieber_flows_where_the_film_ends_on_a_step(kind):
     """The journal towards the pocket (eps 0.5, L/D 0.5): the film ends on the pocket's
-    diverging step.  The default film, 48 x 8 with the step faces' pressures, puts the end
-    on the face (its pressure 0 there, the recess cell just past it still a little
-    pressurised) and takes the film side's flux through its half cell; the cells-only film,
-    whose end falls in the recess cell, the Rayleigh step's own face flux.  Two
-    discretisations, one limit: the cells-only film on 192 cells (first order at the step,
-    0.1 % from its 384-cell value in Q_r, 0.2 % in Q_s) and the default agree to 0.5-0.7 %
-    in Q_r, 0.2-0.3 % in Q and 0.7-0.8 % in Q_s (asserted 1.5, 1 and 2 %).  Before, the
-    face-mean thickness gave the cells-only film Q_r = 2.28e-6 m^3/s, 78 % high, and the
-    default missed the rupture (6.4e-7, half)."""
+    diverging step.  The default film, 144 x 8 extrapolated along x with the step faces'
+    pressures and its cells graded towards the steps (the half cells' own widths in every
+    flux), puts the end on the face (its pressure 0 there, the recess cell just past it
+    still a little pressurised) and takes the film side's flux through its half cell; the
+    cells-only film on uniform cells, whose end falls in the recess cell, the Rayleigh
+    step's own face flux.  Two discretisations, one limit: the cells-only film on 192 cells
+    (first order at the step, 0.1 % from its 384-cell value in Q_r, 0.2 % in Q_s) and the
+    default agree to 0.2-0.3 % in Q_r, 0.1-0.2 % in Q and 0.4-0.5 % in Q_s (asserted 1.5,
+    1 and 2 %; on uniform cells 0.2-0.3, 0.1-0.2 and 0.4-0.5 %; the former default 48 x 8
+    0.5-0.7, 0.2-0.3 and 0.7-0.8 %).  Before, the face-mean thickness gave the cells-only
+    film Q_r = 2.28e-6 m^3/s, 78 % high, and the default missed the rupture (6.4e-7,
+    half)."""
     kw = dict(length=0.01, diameter=0.02, clearance=30e-6, viscosity=0.03,
               cavitation="reynolds")
     y, z = 0.0, 0.5 * 30e-6
