@@ -67,8 +67,9 @@ import numpy as np
 from ..compiled import fast
 from ..errors import ConvergenceError, ModelError
 from .active_set import until_settled
+from .cells import FilmGrid, uniform_cells
 from .geometry import Bore
-from .reynolds import FilmGrid, _axial, face_fields, uniform_cells
+from .reynolds import _axial, face_fields
 
 __all__ = ["ElrodAdamsFilm", "FilmMarch", "FilmState", "FilmStep", "jfo_residual",
            "solve_split"]
