@@ -49,9 +49,11 @@ deg on every bore but the pocket (0.21 % and 0.11 deg there, the journal towards
 and within 0.003 %.  The "reynolds" films against 432 x 24 (whose difference from 216 x 24
 is 0.01-0.04 % on the smooth bores and 0.16-0.19 % next to steps and grooves): the default,
 144 x 8 extrapolated along x, 0.04 % / 0.006 deg (cylindrical), 0.12-0.13 % / 0.037 deg
-(lobed, elliptical), with graded cells 0.17-0.18 % / 0.06 deg (offset halves, offset lobes),
-the goal met, and 0.21 % / 0.04 deg (grooves, eps 0.9) and 0.21 % / 0.16 deg (pocket, the
-journal towards it at eps 0.3), at 600-800 us; on uniform cells (the default before) the
+(lobed, elliptical), with graded cells 0.17-0.18 % / 0.06 deg (offset halves, offset lobes)
+and, on 180 cells, 0.17 % / 0.03 deg (grooves; 0.21 % on 144), the goal met, and 0.21 % /
+0.16 deg (pocket, the journal towards it at eps 0.3), at 670-880 us (the grooved bore's
+710-870 us timed again alone: a busy spell read 1.9 ms in one run); on uniform cells (the
+default before) the
 same on the smooth bores, 0.13 % (offset lobes), 0.44-0.46 % (offset halves, grooves) and
 1.06 % / 0.37 deg (pocket, at its dam at eps 0.9), at the same cost; 216 x 8 on uniform
 cells 0.014-0.07 % on the smooth bores and 0.18-0.20 % next to steps and grooves at

@@ -49,6 +49,10 @@ _DEFAULT_FILM: dict[str, dict[str, Any]] = {
 # times the mean width; a bore without them keeps uniform cells): 0.2 % and 0.1 deg up to
 # eps 0.9 on the smooth bores within 1 ms, 0.17-0.21 % next to steps and grooves all round
 # the bore (0.44-1.06 % on uniform cells) at the same cost (benchmarks/bench_finite.py)
+# On a grooved bore the Swift-Stieber default starts from 180 cells (its half, 90, fits the
+# default grooves too, for the start from half the cells): 144 graded erred by 0.21 % next
+# to a groove edge at eps 0.9, 180 by 0.17 %, at about 1.25 times the cost, within 1 ms
+_REYNOLDS_GROOVED_CELLS = 180
 
 
 class _PlannedFilm(NamedTuple):
@@ -133,10 +137,11 @@ class FiniteBearing(JournalBearing):
         Default for "gumbel": (120, 12) extrapolated with (60, 6) and the edge quadrature
         (``extrapolation`` and ``quadrature`` default to "richardson" and "edges" without a
         grid, to "none" and "centres" with one); for "reynolds" (144, 8) with the edge
-        quadrature, extrapolated along x with (144, 4); for "elrod-adams" the plain (48, 8);
-        for an axial-groove bore n_theta moves up to the next value that fits its grooves,
-        and its half for an extrapolated "gumbel" film ((144, 12), (144, 8) and (54, 8) for
-        the default grooves).  The scheme is second order (observed 2.0 on smooth bores;
+        quadrature, extrapolated along x with (144, 4), graded next to clearance jumps and
+        grooves (``grading``), from 180 cells on a grooved bore; for "elrod-adams" the plain
+        (48, 8); for an axial-groove bore n_theta moves up to the next value that fits its
+        grooves, and its half for an extrapolated "gumbel" film ((144, 12), (180, 8) and
+        (54, 8) for the default grooves).  The scheme is second order (observed 2.0 on smooth bores;
         near steps and grooves with ``quadrature="edges"``).  Errors against the converged
         film (L/D 0.25, 0.5 and 1, journal directions -90 to 90 deg by 15, the worst): the
         default "gumbel"
@@ -153,14 +158,14 @@ class FiniteBearing(JournalBearing):
         (144, 8) extrapolated along x within 0.04 % and 0.006 deg on the cylindrical bore
         and 0.12-0.13 % and 0.037 deg on the lobed and elliptical ones; on a bore with
         clearance jumps or grooves its cells are graded towards them (``grading=0.5``):
-        0.17-0.18 % and 0.06 deg on the offset-halves and offset-lobe bores, the issue's
-        goal (0.2 % and 0.1 deg at 1 ms up to eps 0.9) met there too, and 0.21 % with 0.04
-        deg next to the grooves (eps 0.9) and 0.21 % with 0.16 deg with the journal towards
-        the pocket (eps 0.3, 135 deg), just short of it, at 0.60-0.80 ms for force +
-        Jacobian; on uniform cells ``grid=(144, 8), quadrature="edges",
-        extrapolation="richardson"`` (the default before) 0.44-0.46 % there and 1.06 % with
-        0.37 deg at the pocket's dam (eps 0.9, 150 deg); ``grid=(216, 8)`` with uniform cells
-        0.18-0.20 % at 0.95-1.4 ms.  The former default,
+        0.17-0.18 % and 0.06 deg on the offset-halves and offset-lobe bores and, on 180
+        cells, 0.17 % and 0.03 deg on the grooved bore (0.21 % on 144), the issue's goal
+        (0.2 % and 0.1 deg at 1 ms up to eps 0.9) met there too; 0.21 % with 0.16 deg with
+        the journal towards the pocket (eps 0.3, 135 deg), just short of it; 0.67-0.88 ms
+        for force + Jacobian.  On uniform cells ``grid=(144, 8), quadrature="edges",
+        extrapolation="richardson"`` (the default before) 0.44-0.46 % next to the offset
+        halves and grooves and 1.06 % with 0.37 deg at the pocket's dam (eps 0.9, 150 deg);
+        ``grid=(216, 8)`` with uniform cells 0.18-0.20 % at 0.95-1.4 ms.  The former default,
         ``grid=(48, 8), quadrature="edges"``: 0.33 % (cylindrical), 2.3-2.4 % (lobed and
         elliptical) and 3.0-7.4 % (pocket, offset-halves, grooves) at 0.15-0.22 ms; the
         cells-only (48, 8) the same on the smooth bores and 6.4-9.2 % next to steps; the
@@ -264,15 +269,15 @@ class FiniteBearing(JournalBearing):
     >>> tag = rc.FiniteBearing("axial-groove", length=0.010, diameter=0.020, clearance=30e-6,
     ...                        viscosity=0.03, cavitation="reynolds", supply_pressure=1e5)
     >>> tag.grid, round(float(np.degrees(tag.groove_width)), 6)   # 20-deg grooves at 0, 180
-    ((144, 8), 20.0)
+    ((180, 8), 20.0)
     """
 
     grid: tuple[int, int] | None = param(
         None, kind=LIST, help="[n_theta, n_axial]: cells around the bore, even intervals along "
                               "it (default [120, 12] for gumbel, extrapolated with its half and "
                               "the edge quadrature; [144, 8] for reynolds, extrapolated "
-                              "along x with [144, 4], with the edge quadrature; [48, 8] for "
-                              "elrod-adams)")
+                              "along x with [144, 4], with the edge quadrature, [180, 8] "
+                              "on a grooved bore; [48, 8] for elrod-adams)")
     cavitation: str = param("gumbel", kind=STR, help="gumbel (the full film clipped at p = 0), "
                                                      "reynolds (Swift-Stieber) or elrod-adams "
                                                      "(mass-conserving)")
@@ -399,6 +404,8 @@ class FiniteBearing(JournalBearing):
         halved = self.extrapolation == "richardson" and self.cavitation == "gumbel"
         if not self.bore.grooves:
             return n_theta, n_axial
+        if self.cavitation == "reynolds":
+            n_theta = _REYNOLDS_GROOVED_CELLS
         for n in range(n_theta, 1441):
             if fits_grid(self.bore, n) and (not halved or (n % 2 == 0
                                                            and fits_grid(self.bore, n // 2))):

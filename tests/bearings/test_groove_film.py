@@ -115,10 +115,14 @@ def test_groove_pressure_is_the_supply_pressure():
 def test_default_grid_fits_the_grooves():
     kw = dict(length=0.01, diameter=0.02, clearance=DELTA, viscosity=ETA)
     # 144 and its half 72 fit 20-deg grooves (the default film is extrapolated); the
-    # Swift-Stieber default, 144 x 8 extrapolated along x only, fits them as it is; the
-    # Elrod-Adams default moves from 48 to the next that fits, 54
+    # Swift-Stieber default takes 180 on a grooved bore (extrapolated along x, graded),
+    # which fits them as it is; the Elrod-Adams default moves from 48 to the next that
+    # fits, 54
     assert rc.FiniteBearing("axial-groove", **kw).grid == (144, 12)
-    assert rc.FiniteBearing("axial-groove", cavitation="reynolds", **kw).grid == (144, 8)
+    assert rc.FiniteBearing("axial-groove", cavitation="reynolds", **kw).grid == (180, 8)
+    moved = rc.FiniteBearing("axial-groove", groove_width=math.radians(25.0),
+                             groove_start=math.radians(5.0), cavitation="reynolds", **kw)
+    assert moved.grid == (216, 8)  # from 180 up: edges 25 and 180 deg apart on its faces
     assert rc.FiniteBearing("axial-groove", cavitation="elrod-adams", **kw).grid == (54, 8)
     odd = rc.FiniteBearing("axial-groove", groove_width=math.radians(25.0),
                            groove_start=math.radians(5.0), cavitation="elrod-adams", **kw)

@@ -218,9 +218,10 @@ def test_the_graded_default_next_to_steps_and_grooves():
     at an offset-halves step (eps 0.9, 30 deg) and at a groove edge (eps 0.9, 15 deg),
     against the graded film on 288 x 16 (extrapolated along x with 288 x 8), whose own
     error, order 2, is about a third of its difference ``d`` from the same film on 144 x 16.
-    The default within the issue's 0.2 % and 0.1 deg plus that (measured 0.157-0.191 % and
-    0.017-0.084 deg, d 0.14-0.19 %), and at least twice as close as on uniform cells where
-    those erred most (measured 6.9, 2.6 and 2.9 times: 1.09 %, 0.44 % and 0.46 %)."""
+    The default (144 cells; 180 on the grooved bore) within the issue's 0.2 % and 0.1 deg
+    plus that (measured 0.157-0.191 % and 0.017-0.084 deg on 144 cells, 0.083 % and 0.013
+    deg on 180; d 0.14-0.19 %), and at least twice as close as on as many uniform cells
+    where those erred most (measured 6.9, 2.6 and 3.5 times: 1.09 %, 0.44 % and 0.29 %)."""
     ss = dict(extrapolation="richardson", lcp_iterations=150, grading=0.5, **EDGES)
     cases = (("pocket", at(0.9, 150.0), True), ("pocket", at(0.3, 135.0), False),
              ("offset-halves", at(0.9, 30.0), True), ("axial-groove", at(0.9, 15.0), True))
@@ -230,7 +231,8 @@ def test_the_graded_default_next_to_steps_and_grooves():
         d_load, d_att = load_attitude(bearing(kind, (144, 16), **ss, **extra).force(*state),
                                       ref)
         default = bearing(kind, **extra)
-        assert (default.grid, default.grading) == ((144, 8), 0.5)
+        cells = 180 if kind == "axial-groove" else 144  # the grooved bore's default
+        assert (default.grid, default.grading) == ((cells, 8), 0.5)
         load, att = load_attitude(default.force(*state), ref)
         assert load < 2e-3 + d_load / 3.0 and att < 0.1 + d_att / 3.0, kind
         if far:
