@@ -84,18 +84,17 @@ def film_grid(bore: Bore, n_theta: int, n_axial: int, grading: float = 0.0) -> F
     """
     origin = bore.arcs[0].start
     dth = TWO_PI / n_theta
-    for edge in bore.edges:
-        k = ((edge - origin) % TWO_PI) / dth
-        if abs(k - round(k)) > 1e-9 * n_theta:
-            what = "groove edge" if bore.grooves else "step"
-            raise ModelError(
-                f"grid n_theta={n_theta} puts no cell face on the {what} of the bore at "
-                f"{math.degrees(edge):.6g} deg ({math.degrees(origin):.6g} deg is a face): "
-                f"choose n_theta so that 360 deg / n_theta divides the angles between the bore's "
-                f"{what}s (a multiple of 12 fits the default pocket and three-lobe bores, a "
-                f"multiple of 36 the default 20-deg grooves; fits_grid() of "
-                f"rotorcas.bearings.reynolds tells whether an n_theta fits)"
-            )
+    edge = _edge_off_faces(bore, n_theta)
+    if edge is not None:
+        what = "groove edge" if bore.grooves else "step"
+        raise ModelError(
+            f"grid n_theta={n_theta} puts no cell face on the {what} of the bore at "
+            f"{math.degrees(edge):.6g} deg ({math.degrees(origin):.6g} deg is a face): "
+            f"choose n_theta so that 360 deg / n_theta divides the angles between the bore's "
+            f"{what}s (a multiple of 12 fits the default pocket and three-lobe bores, a "
+            f"multiple of 36 the default 20-deg grooves; fits_grid() of "
+            f"rotorcas.bearings.reynolds tells whether an n_theta fits)"
+        )
     if not 0.0 <= grading < 1.0:
         raise ModelError(f"grading must be in [0, 1), got {grading!r}")
     knots = sorted({round(((e - origin) % TWO_PI) / dth) % n_theta for e in grading_edges(bore)})
@@ -161,7 +160,16 @@ def grading_edges(bore: Bore) -> list[float]:
 
 def fits_grid(bore: Bore, n_theta: int) -> bool:
     """Whether ``n_theta`` cells put a face on every step and groove edge of ``bore``."""
+    return _edge_off_faces(bore, n_theta) is None
+
+
+def _edge_off_faces(bore: Bore, n_theta: int) -> float | None:
+    """The first step or groove edge of ``bore`` that ``n_theta`` uniform cells put on no
+    face (None if every one is on a face)."""
     origin = bore.arcs[0].start
     dth = TWO_PI / n_theta
-    return all(abs(k - round(k)) <= 1e-9 * n_theta
-               for k in (((e - origin) % TWO_PI) / dth for e in bore.edges))
+    for edge in bore.edges:
+        k = ((edge - origin) % TWO_PI) / dth
+        if abs(k - round(k)) > 1e-9 * n_theta:
+            return edge
+    return None

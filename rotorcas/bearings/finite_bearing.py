@@ -457,14 +457,17 @@ class FiniteBearing(JournalBearing):
         return [_PlannedFilm(film(g, "x"), 1, 4), _PlannedFilm(film(half_x, "theta"), 2, -1),
                 _PlannedFilm(film(coarse, None), None, 0)]
 
-    def _reynolds_masks(self, y, z, ydot, zdot, speed) -> list:
+    def _reynolds_masks(self, y, z, ydot, zdot, speed, starts_only: bool = False) -> list:
         """The active sets of the films of :attr:`_reynolds_films` (SX, MX or numbers), each
-        started from that of its ``start``."""
+        started from that of its ``start``; with ``starts_only`` only those some film starts
+        from (None for the others: a film's ``state`` runs its own iteration)."""
         films = self._reynolds_films
+        starts = {p.start for p in films}
         masks: list = [None] * len(films)
         for k in reversed(range(len(films))):
-            masks[k] = films[k].film.active(y, z, ydot, zdot, speed,
-                                            *self._start_of(films[k], masks))
+            if not starts_only or k in starts:
+                masks[k] = films[k].film.active(y, z, ydot, zdot, speed,
+                                                *self._start_of(films[k], masks))
         return masks
 
     @staticmethod
@@ -488,14 +491,14 @@ class FiniteBearing(JournalBearing):
         total = float(sum(w for w, _ in outs))
         sums = [float(outs[0][0]) * v for v in outs[0][1]]
         for w, out in outs[1:]:
-            sums = [a - b if w == -1 else a + float(w) * b for a, b in zip(sums, out, strict=True)]
+            sums = [a + float(w) * b for a, b in zip(sums, out, strict=True)]
         return tuple(v / total for v in sums)
 
     def _reynolds_states(self, y, z, ydot, zdot, speed) -> list:
         """The ``state`` outputs ``(P, P_faces, changes, violation)`` of the films of
         :attr:`_reynolds_films` with a weight, at a state (numbers), the grid's first."""
         films = self._reynolds_films
-        masks = self._reynolds_masks(y, z, ydot, zdot, speed)
+        masks = self._reynolds_masks(y, z, ydot, zdot, speed, starts_only=True)
         return [p.film.state(y, z, ydot, zdot, speed, *self._start_of(p, masks))
                 for p in films if p.weight]
 

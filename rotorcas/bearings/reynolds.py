@@ -369,10 +369,8 @@ def _nodes_round(g: FilmGrid, faces) -> tuple[list[float], list[float]]:
         if i in faces:
             angles.append(float(g.faces[i]))
             lengths += [float(right), float(left)]
-        elif g.ratios[i] == g.ratios[(i + 1) % n] == 1.0:
-            lengths.append(g.dtheta)
         else:
-            lengths.append(float(right + left))
+            lengths.append(float(right + left))  # dtheta exactly on uniform cells
     return angles, lengths
 
 
